@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(crashreel VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(CRASHREEL_WERROR "Treat compiler warnings as errors" ON)
+option(CRASHREEL_TESTS "Build the GoogleTest suites" ON)
+
+# Every third-party dependency is a Debian 12 package; tools/bootstrap installs them.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(assimp 5.2 REQUIRED)  # libassimp-dev 5.2.5 says 5.2.4 in its config
+find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+add_library(crashreel_warnings INTERFACE)
+target_compile_options(crashreel_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion
+                       # GCC 12 false positives on std::string at -O3 (GCC bug 105329)
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+if(CRASHREEL_WERROR)
+  target_compile_options(crashreel_warnings INTERFACE -Werror)
+endif()
+
+add_subdirectory(sim/kinematics)
+add_subdirectory(io)
+add_subdirectory(render)
+add_subdirectory(tools)
+
+if(CRASHREEL_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()

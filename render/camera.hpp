@@ -1,0 +1,39 @@
+#pragma once
+/// @file
+/// Cameras as matrices: a resolved camera (eye, target, up, projection) and the view and
+/// projection matrices that the back end uses. Coordinates are in the frame the camera rides
+/// (sled or ground), metres.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace crashreel::render {
+
+enum class Projection { kOrthographic, kPerspective };
+
+struct Camera {
+  Eigen::Vector3d eye{0, -5, 0};
+  Eigen::Vector3d target{0, 0, 0};
+  Eigen::Vector3d up{0, 0, -1};  ///< SAE axes: z down, so up is -z
+  Projection projection = Projection::kOrthographic;
+  double fov_deg = 30;       ///< vertical field of view (perspective)
+  double ortho_height = 2;   ///< visible height at the target (orthographic), metres
+  double near_clip = 0.01;   ///< metres; Fit() sets both planes from the scene bounds
+  double far_clip = 100;
+};
+
+/// World-to-eye matrix (OpenGL convention: the eye looks down -z_eye, y_eye up).
+Eigen::Matrix4f ViewMatrix(const Camera& camera);
+/// Eye-to-clip matrix for an image of the given aspect (width / height).
+Eigen::Matrix4f ProjectionMatrix(const Camera& camera, double aspect);
+
+/// Sets near and far planes so that `bounds` (world) lies between them with a margin.
+void FitClipPlanes(Camera* camera, const Eigen::AlignedBox3d& bounds);
+
+/// Moves the eye along the viewing direction and sets ortho_height (or the distance, for
+/// perspective) so that `bounds` fills the image with `margin` (fraction of the image) left
+/// free at the tighter side. Direction and up are kept.
+void FitToBounds(Camera* camera, const Eigen::AlignedBox3d& bounds, double aspect,
+                 double margin = 0.05);
+
+}  // namespace crashreel::render

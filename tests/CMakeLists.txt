@@ -1,0 +1,43 @@
+# One executable per module; files follow the source tree (tests/io/pose_csv_test.cpp tests
+# io/pose_csv.cpp). GL tests end in _gl_test.cpp and carry the ctest label `gl`.
+set(CRASHREEL_TEST_OUTPUT_DIR ${CMAKE_BINARY_DIR}/test-output)
+file(MAKE_DIRECTORY ${CRASHREEL_TEST_OUTPUT_DIR})
+
+function(crashreel_test_suite name)
+  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_SOURCES)
+    return()
+  endif()
+  add_executable(${name} ${ARG_SOURCES} ${PROJECT_SOURCE_DIR}/tests/test_support.cpp)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main
+                        crashreel_warnings)
+  target_compile_definitions(${name} PRIVATE
+    CRASHREEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CRASHREEL_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    CRASHREEL_TEST_OUTPUT_DIR="${CRASHREEL_TEST_OUTPUT_DIR}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  if(ARG_LABEL)
+    gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 60)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()
+
+file(GLOB kinematics_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/kinematics/*_test.cpp)
+crashreel_test_suite(kinematics_tests SOURCES ${kinematics_tests} LIBS crashreel_kinematics)
+
+file(GLOB io_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*_test.cpp)
+crashreel_test_suite(io_tests SOURCES ${io_tests} LIBS crashreel_io PkgConfig::LIBAV)
+
+file(GLOB render_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*_test.cpp)
+list(FILTER render_tests EXCLUDE REGEX "_gl_test\\.cpp$")
+crashreel_test_suite(render_tests SOURCES ${render_tests} LIBS crashreel_render)
+
+# GL tests read golden images and geometry through io, so they link both peers.
+file(GLOB render_gl_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*_gl_test.cpp)
+crashreel_test_suite(render_gl_tests LABEL gl SOURCES ${render_gl_tests}
+                     LIBS crashreel_render crashreel_io)
+
+file(GLOB tools_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*_test.cpp)
+crashreel_test_suite(tools_tests LABEL gl SOURCES ${tools_tests}
+                     LIBS crashreel_cli PkgConfig::LIBAV)

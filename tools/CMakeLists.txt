@@ -1,0 +1,14 @@
+# The command line: a thin main over a tested library.
+file(GLOB crashreel_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crashreel/*.cpp)
+list(FILTER crashreel_cli_sources EXCLUDE REGEX "/main\\.cpp$")
+add_library(crashreel_cli ${crashreel_cli_sources})
+target_compile_definitions(crashreel_cli PRIVATE
+  CRASHREEL_VERSION="${PROJECT_VERSION}" CRASHREEL_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+target_link_libraries(crashreel_cli PUBLIC crashreel_io crashreel_render PRIVATE crashreel_warnings
+                      Threads::Threads)
+
+add_executable(crashreel crashreel/main.cpp)
+target_link_libraries(crashreel PRIVATE crashreel_cli crashreel_warnings)
+
+add_executable(crashreel-bench bench/bench.cpp)
+target_link_libraries(crashreel-bench PRIVATE crashreel_cli crashreel_warnings)
