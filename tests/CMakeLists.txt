@@ -9,7 +9,7 @@ function(crashreel_test_suite name)
     return()
   endif()
   add_executable(${name} ${ARG_SOURCES} ${PROJECT_SOURCE_DIR}/tests/test_support.cpp)
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gmock GTest::gtest GTest::gtest_main
                         crashreel_warnings)
   target_compile_definitions(${name} PRIVATE
     CRASHREEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

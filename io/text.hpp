@@ -1,0 +1,24 @@
+#pragma once
+/// @file
+/// Small text helpers shared by the readers: splitting, trimming, strict number parsing, and
+/// "did you mean" suggestions.
+
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace crashreel {
+
+std::string_view Trim(std::string_view s);
+std::vector<std::string_view> Split(std::string_view s, char separator);
+/// Strict decimal parse of the whole field (surrounding blanks allowed); nullopt for text, an
+/// empty field, or trailing characters. NaN and infinities parse (callers decide).
+std::optional<double> ParseDouble(std::string_view s);
+/// Reads a whole file; throws crashreel::Error "file: cannot open: reason".
+std::string ReadTextFile(const std::string& path);
+/// The candidate closest to `word` by edit distance, if it is close enough to be a likely typo.
+std::optional<std::string> NearestWord(std::string_view word, std::span<const std::string_view> candidates);
+
+}  // namespace crashreel
