@@ -31,7 +31,8 @@ void OnPngWarning(png_structp, png_const_charp) {}
 
 // Separate from WritePng so that no C++ object with a destructor lives across setjmp.
 bool WriteRows(std::FILE* file, const Image& image, WriteContext* context) {
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, context, OnPngError, OnPngWarning);
+  png_structp png =
+      png_create_write_struct(PNG_LIBPNG_VER_STRING, context, OnPngError, OnPngWarning);
   if (!png) return false;
   png_infop info = png_create_info_struct(png);
   if (!info || setjmp(png_jmpbuf(png))) {

@@ -19,6 +19,7 @@ std::optional<double> ParseDouble(std::string_view s);
 /// Reads a whole file; throws crashreel::Error "file: cannot open: reason".
 std::string ReadTextFile(const std::string& path);
 /// The candidate closest to `word` by edit distance, if it is close enough to be a likely typo.
-std::optional<std::string> NearestWord(std::string_view word, std::span<const std::string_view> candidates);
+std::optional<std::string> NearestWord(std::string_view word,
+                                       std::span<const std::string_view> candidates);
 
 }  // namespace crashreel

@@ -1,4 +1,4 @@
-# GL-free scene building (camera, draw lists) in render/*.cpp; the OSMesa back end in
+#GL - free scene building(camera, draw lists) in render/*.cpp; the OSMesa back end in
 # render/internal/. Only the back end sees GL.
 file(GLOB crashreel_render_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/internal/*.cpp)

@@ -66,7 +66,8 @@ void FitClipPlanes(Camera* c, const Eigen::AlignedBox3d& bounds) {
   const Basis b = CameraBasis(*c);
   double lo = 1e300, hi = -1e300;
   for (int i = 0; i < 8; ++i) {
-    const double d = b.forward.dot(bounds.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i)) - c->eye);
+    const double d =
+        b.forward.dot(bounds.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i)) - c->eye);
     lo = std::min(lo, d);
     hi = std::max(hi, d);
   }

@@ -16,9 +16,9 @@ struct Camera {
   Eigen::Vector3d target{0, 0, 0};
   Eigen::Vector3d up{0, 0, -1};  ///< SAE axes: z down, so up is -z
   Projection projection = Projection::kOrthographic;
-  double fov_deg = 30;       ///< vertical field of view (perspective)
-  double ortho_height = 2;   ///< visible height at the target (orthographic), metres
-  double near_clip = 0.01;   ///< metres; Fit() sets both planes from the scene bounds
+  double fov_deg = 30;      ///< vertical field of view (perspective)
+  double ortho_height = 2;  ///< visible height at the target (orthographic), metres
+  double near_clip = 0.01;  ///< metres; Fit() sets both planes from the scene bounds
   double far_clip = 100;
 };
 

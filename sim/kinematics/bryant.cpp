@@ -9,7 +9,7 @@ Eigen::Matrix3d BryantToMatrix(const BryantAngles& a) {
   const double c2 = std::cos(a.phi2), s2 = std::sin(a.phi2);
   const double c3 = std::cos(a.phi3), s3 = std::sin(a.phi3);
   Eigen::Matrix3d m;
-  m << c2 * c3, -c2 * s3, s2,                                 //
+  m << c2 * c3, -c2 * s3, s2,                                    //
       c1 * s3 + s1 * s2 * c3, c1 * c3 - s1 * s2 * s3, -s1 * c2,  //
       s1 * s3 - c1 * s2 * c3, s1 * c3 + c1 * s2 * s3, c1 * c2;
   return m;

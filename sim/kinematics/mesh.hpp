@@ -3,12 +3,11 @@
 /// The plain mesh that crosses from io (loaders) to render: triangles for surfaces, edges for
 /// wireframe (polygon outlines and line entities, never triangulation diagonals).
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 namespace crashreel {
 
@@ -33,7 +32,9 @@ struct Image {
   const std::uint8_t* Pixel(int x, int y) const {
     return rgba.data() + (static_cast<std::size_t>(y) * width + x) * 4;
   }
-  std::uint8_t* Pixel(int x, int y) { return rgba.data() + (static_cast<std::size_t>(y) * width + x) * 4; }
+  std::uint8_t* Pixel(int x, int y) {
+    return rgba.data() + (static_cast<std::size_t>(y) * width + x) * 4;
+  }
 };
 
 }  // namespace crashreel

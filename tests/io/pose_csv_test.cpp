@@ -29,8 +29,8 @@ TEST(PoseCsv, ReadsUnitsAndConvertsToSi) {
   ASSERT_EQ(head.times.size(), 2u);
   EXPECT_DOUBLE_EQ(head.times[1], 0.010);
   EXPECT_TRUE(head.poses[0].p.isApprox(Eigen::Vector3d(1.0, 0.5, 0.3048)));
-  EXPECT_TRUE(head.poses[0].q.toRotationMatrix().isApprox(
-      BryantToMatrix({0.1, kPi / 2, 0}), 1e-12));
+  EXPECT_TRUE(
+      head.poses[0].q.toRotationMatrix().isApprox(BryantToMatrix({0.1, kPi / 2, 0}), 1e-12));
   EXPECT_DOUBLE_EQ(t.CommonRange().end, 0.010);
   EXPECT_EQ(t.SampleCount(), 2u);
 }
@@ -56,9 +56,11 @@ const BadInput kBadInputs[] = {
     {"header_only", kHeader, "p.csv: no pose rows after the header"},
     {"text_in_number", std::string(kHeader) + "0,head,1,2,3,0,0,0\n0.1,head,one,2,3,0,0,0\n",
      "p.csv:3: x_in is not a number: 'one'"},
-    {"empty_number", std::string(kHeader) + "0,head,1,,3,0,0,0\n", "p.csv:2: y_in is not a number: ''"},
+    {"empty_number", std::string(kHeader) + "0,head,1,,3,0,0,0\n",
+     "p.csv:2: y_in is not a number: ''"},
     {"nan", std::string(kHeader) + "0,head,1,2,nan,0,0,0\n", "p.csv:2: z_in is not finite: 'nan'"},
-    {"inf", std::string(kHeader) + "0,head,1,2,3,-inf,0,0\n", "p.csv:2: phi1_deg is not finite: '-inf'"},
+    {"inf", std::string(kHeader) + "0,head,1,2,3,-inf,0,0\n",
+     "p.csv:2: phi1_deg is not finite: '-inf'"},
     {"overflow", std::string(kHeader) + "0,head,1e999,2,3,0,0,0\n",
      "p.csv:2: x_in is not a number: '1e999'"},
     {"trailing_text", std::string(kHeader) + "0,head,1.5x,2,3,0,0,0\n",
@@ -77,13 +79,13 @@ const BadInput kBadInputs[] = {
      "p.csv:1: column 'time' has no unit"},
     {"duplicate_column", "time_s,segment,x_in,x_mm,y_in,z_in,phi1_deg,phi2_deg,phi3_deg\n",
      "p.csv:1: column 'x_mm' repeats column 'x_in'"},
-    {"field_count", std::string(kHeader) + "0,head,1,2,3,0,0\n", "p.csv:2: expected 8 fields, found 7"},
+    {"field_count", std::string(kHeader) + "0,head,1,2,3,0,0\n",
+     "p.csv:2: expected 8 fields, found 7"},
     {"empty_segment", std::string(kHeader) + "0,,1,2,3,0,0,0\n", "p.csv:2: empty segment name"},
     {"time_repeats",
      std::string(kHeader) + "0,head,0,0,0,0,0,0\n0,neck,0,0,0,0,0,0\n0,head,0,0,0,0,0,0\n",
      "p.csv:4: times of segment 'head' must increase: time_s 0 does not follow line 2"},
-    {"time_decreases",
-     std::string(kHeader) + "0.002,head,0,0,0,0,0,0\n0.001,head,0,0,0,0,0,0\n",
+    {"time_decreases", std::string(kHeader) + "0.002,head,0,0,0,0,0,0\n0.001,head,0,0,0,0,0,0\n",
      "p.csv:3: times of segment 'head' must increase: time_s 0.001 does not follow line 2"},
 };
 

@@ -1,0 +1,417 @@
+#include "io/scene.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <functional>
+#include <map>
+
+#include "io/text.hpp"
+#include "sim/kinematics/error.hpp"
+#include "sim/kinematics/units.hpp"
+
+namespace crashreel {
+namespace {
+
+// Reads YAML nodes of one file, with that file's name and 1-based lines in every message.
+class Reader {
+ public:
+  explicit Reader(const std::filesystem::path& path) : path_(path), name_(path.string()) {
+    const std::string text = ReadTextFile(name_);
+    try {
+      root_ = YAML::Load(text);
+    } catch (const YAML::ParserException& e) {
+      throw Error(name_, e.mark.line + 1, "YAML syntax error: " + e.msg);
+    }
+    if (!root_.IsDefined() || root_.IsNull()) throw Error(name_, 0, "empty file");
+    if (!root_.IsMap()) throw Error(name_, Line(root_), "expected a map of keys at the top level");
+  }
+
+  const YAML::Node& root() const { return root_; }
+  const std::string& name() const { return name_; }
+  std::filesystem::path Dir() const { return path_.parent_path(); }
+
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& message) const {
+    throw Error(name_, Line(node), message);
+  }
+
+  static int Line(const YAML::Node& node) { return node.Mark().line + 1; }
+
+  // Calls `handle(key, value)` for every entry of a map, refusing keys not in `allowed`.
+  void ForEach(const YAML::Node& map, std::string_view where,
+               std::initializer_list<std::string_view> allowed,
+               const std::function<void(const std::string&, const YAML::Node&)>& handle) const {
+    if (!map.IsMap()) Fail(map, std::string(where) + " must be a map of keys");
+    const std::vector<std::string_view> keys(allowed);
+    for (const auto& entry : map) {
+      const std::string key = entry.first.as<std::string>();
+      if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
+        std::string message = "unknown key '" + key + "' in " + std::string(where);
+        if (const auto near = NearestWord(key, keys))
+          message += " (did you mean '" + *near + "'?)";
+        else
+          message += " (known keys: " + Join(keys) + ")";
+        Fail(entry.first, message);
+      }
+      handle(key, entry.second);
+    }
+  }
+
+  std::string String(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) Fail(node, key + " must be a text value");
+    return node.Scalar();
+  }
+
+  double Number(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) Fail(node, key + " must be a number");
+    const auto value = ParseDouble(node.Scalar());
+    if (!value) Fail(node, key + " is not a number: '" + node.Scalar() + "'");
+    if (!std::isfinite(*value)) Fail(node, key + " is not finite: '" + node.Scalar() + "'");
+    return *value;
+  }
+
+  double Positive(const YAML::Node& node, const std::string& key) const {
+    const double v = Number(node, key);
+    if (!(v > 0)) Fail(node, key + " must be greater than 0, got " + node.Scalar());
+    return v;
+  }
+
+  int Integer(const YAML::Node& node, const std::string& key, int lo, int hi) const {
+    const double v = Number(node, key);
+    if (v != std::floor(v) || v < lo || v > hi)
+      Fail(node, key + " must be a whole number from " + std::to_string(lo) + " to " +
+                     std::to_string(hi) + ", got " + node.Scalar());
+    return static_cast<int>(v);
+  }
+
+  bool Bool(const YAML::Node& node, const std::string& key) const {
+    if (node.IsScalar()) {
+      const std::string& s = node.Scalar();
+      if (s == "true" || s == "yes" || s == "on") return true;
+      if (s == "false" || s == "no" || s == "off") return false;
+    }
+    Fail(node, key + " must be true or false");
+  }
+
+  template <int N>
+  Eigen::Matrix<double, N, 1> Vector(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsSequence() || node.size() != N)
+      Fail(node, key + " must be a list of " + std::to_string(N) + " numbers, e.g. " +
+                     (N == 3 ? "[0, 0, 0]" : "[0, 0]"));
+    Eigen::Matrix<double, N, 1> v;
+    for (int i = 0; i < N; ++i) v[i] = Number(node[i], key);
+    return v;
+  }
+
+  Eigen::Vector3f Color(const YAML::Node& node, const std::string& key) const {
+    const std::string s = node.IsScalar() ? node.Scalar() : "";
+    auto hex = [](char c) -> int {
+      if (c >= '0' && c <= '9') return c - '0';
+      if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+      if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+      return -1;
+    };
+    bool ok = s.size() == 7 && s[0] == '#';
+    Eigen::Vector3f color;
+    for (int i = 0; ok && i < 3; ++i) {
+      const int hi = hex(s[1 + 2 * i]), lo = hex(s[2 + 2 * i]);
+      ok = hi >= 0 && lo >= 0;
+      color[i] = static_cast<float>(hi * 16 + lo) / 255.0f;
+    }
+    if (!ok) Fail(node, key + " must be a colour \"#rrggbb\" (quoted in YAML), got '" + s + "'");
+    return color;
+  }
+
+  double LengthUnit(const YAML::Node& node, const std::string& key) const {
+    const std::string unit = String(node, key);
+    const auto scale = LengthToMetres(unit);
+    if (!scale)
+      Fail(node, key + ": unknown length unit '" + unit + "' (use " +
+                     std::string(LengthUnitNames()) + ")");
+    return *scale;
+  }
+
+  // A path relative to this file; it must exist.
+  std::filesystem::path File(const YAML::Node& node, const std::string& key) const {
+    const std::string relative = String(node, key);
+    if (relative.empty()) Fail(node, key + " is empty");
+    std::filesystem::path p = relative;
+    if (p.is_relative()) p = (Dir() / p).lexically_normal();
+    std::error_code ec;
+    if (!std::filesystem::exists(p, ec))
+      Fail(node, key + ": file '" + p.string() + "' does not exist");
+    return p;
+  }
+
+  template <typename E>
+  E Choice(const YAML::Node& node, const std::string& key,
+           std::initializer_list<std::pair<std::string_view, E>> choices) const {
+    const std::string s = String(node, key);
+    std::vector<std::string_view> names;
+    for (const auto& [name, value] : choices) {
+      if (s == name) return value;
+      names.push_back(name);
+    }
+    std::string message = key + " must be one of " + Join(names) + ", got '" + s + "'";
+    if (const auto near = NearestWord(s, names)) message += " (did you mean '" + *near + "'?)";
+    Fail(node, message);
+  }
+
+  static std::string Join(const std::vector<std::string_view>& words) {
+    std::string out;
+    for (const auto w : words) out += (out.empty() ? "" : ", ") + std::string(w);
+    return out;
+  }
+
+ private:
+  std::filesystem::path path_;
+  std::string name_;
+  YAML::Node root_;
+};
+
+// position/bryant_deg pairs in `unit` metres-per-unit; applied after all keys are read.
+struct Placement {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  BryantAngles angles;
+  Pose ToPose(double metres_per_unit) const {
+    return Pose::FromBryant(position * metres_per_unit, angles);
+  }
+};
+
+BryantAngles Degrees(const Eigen::Vector3d& v) {
+  return {v.x() * kDegToRad, v.y() * kDegToRad, v.z() * kDegToRad};
+}
+
+}  // namespace
+
+const std::vector<std::string>& CameraPresetNames() {
+  static const std::vector<std::string> names = {"side", "right", "front", "rear", "top", "iso"};
+  return names;
+}
+
+OccupantSpec LoadOccupant(const std::filesystem::path& path) {
+  const Reader r(path);
+  OccupantSpec occupant;
+  occupant.file = path;
+  double metres_per_unit = 1;
+  bool have_units = false;
+  YAML::Node segments;
+  bool have_segments = false;
+  r.ForEach(r.root(), "the occupant", {"units", "segments", "name", "description"},
+            [&](const std::string& key, const YAML::Node& value) {
+              if (key == "units") {
+                metres_per_unit = r.LengthUnit(value, "units");
+                have_units = true;
+              } else if (key == "segments") {
+                segments = value;
+                have_segments = true;
+              } else {
+                r.String(value, key);
+              }
+            });
+  if (!have_units)
+    r.Fail(r.root(), "missing key 'units' (the geometry length unit: " +
+                         std::string(LengthUnitNames()) + ")");
+  if (!have_segments) r.Fail(r.root(), "missing key 'segments'");
+  if (!segments.IsMap() || segments.size() == 0)
+    r.Fail(segments, "segments must be a map of segment name -> { geometry: FILE, ... }");
+  for (const auto& entry : segments) {
+    SegmentSpec seg;
+    seg.name = entry.first.as<std::string>();
+    seg.line = Reader::Line(entry.first);
+    seg.metres_per_unit = metres_per_unit;
+    Placement placement;
+    bool have_geometry = false;
+    const std::string where = "segment '" + seg.name + "'";
+    r.ForEach(entry.second, where, {"geometry", "color", "position", "bryant_deg"},
+              [&](const std::string& key, const YAML::Node& value) {
+                if (key == "geometry") {
+                  seg.geometry = r.File(value, "geometry");
+                  have_geometry = true;
+                } else if (key == "color") {
+                  seg.color = r.Color(value, "color");
+                } else if (key == "position") {
+                  placement.position = r.Vector<3>(value, "position");
+                } else if (key == "bryant_deg") {
+                  placement.angles = Degrees(r.Vector<3>(value, "bryant_deg"));
+                }
+              });
+    if (!have_geometry) r.Fail(entry.first, where + " has no geometry");
+    seg.offset = placement.ToPose(metres_per_unit);
+    occupant.segments.push_back(std::move(seg));
+  }
+  return occupant;
+}
+
+SceneSpec LoadScene(const std::filesystem::path& path) {
+  const Reader r(path);
+  SceneSpec scene;
+  scene.file = path;
+  YAML::Node objects, occupant_node;
+  bool have_poses = false, have_occupant = false;
+  r.ForEach(
+      r.root(), "the scene",
+      {"poses", "sled", "occupant", "units", "objects", "view", "camera", "output", "overlay"},
+      [&](const std::string& key, const YAML::Node& value) {
+        if (key == "poses") {
+          scene.poses = r.File(value, "poses");
+          have_poses = true;
+        } else if (key == "sled") {
+          scene.sled = r.File(value, "sled");
+        } else if (key == "occupant") {
+          occupant_node = value;
+          have_occupant = true;
+        } else if (key == "units") {
+          scene.metres_per_unit = r.LengthUnit(value, "units");
+          scene.units = value.Scalar();
+        } else if (key == "objects") {
+          if (!value.IsSequence())
+            r.Fail(value, "objects must be a list of { name, geometry, ... }");
+          objects = value;
+        } else if (key == "view") {
+          r.ForEach(
+              value, "view", {"mode", "ref", "grid", "background"},
+              [&](const std::string& k, const YAML::Node& v) {
+                if (k == "mode")
+                  scene.view.mode = r.Choice<ViewMode>(v, "view.mode",
+                                                       {{"shaded", ViewMode::kShaded},
+                                                        {"wireframe", ViewMode::kWireframe},
+                                                        {"hidden-line", ViewMode::kHiddenLine}});
+                else if (k == "ref")
+                  scene.view.ref = r.Choice<RefFrame>(
+                      v, "view.ref", {{"sled", RefFrame::kSled}, {"ground", RefFrame::kGround}});
+                else if (k == "grid")
+                  scene.view.grid = r.Bool(v, "view.grid");
+                else
+                  scene.view.background = r.Color(v, "view.background");
+              });
+        } else if (key == "camera") {
+          // Lengths in the camera are read after `units` is known; keep the node.
+        } else if (key == "output") {
+          r.ForEach(value, "output", {"size", "fps", "slowdown", "crf", "preset", "antialias"},
+                    [&](const std::string& k, const YAML::Node& v) {
+                      OutputSpec& o = scene.output;
+                      if (k == "size") {
+                        if (!v.IsSequence() || v.size() != 2)
+                          r.Fail(v, "output.size must be [width, height] in pixels");
+                        o.width = r.Integer(v[0], "output.size width", 16, 8192);
+                        o.height = r.Integer(v[1], "output.size height", 16, 8192);
+                      } else if (k == "fps") {
+                        o.fps = r.Integer(v, "output.fps", 1, 240);
+                      } else if (k == "slowdown") {
+                        o.slowdown = r.Positive(v, "output.slowdown");
+                      } else if (k == "crf") {
+                        o.crf = r.Integer(v, "output.crf", 0, 51);
+                      } else if (k == "preset") {
+                        o.preset = r.String(v, "output.preset");
+                      } else {
+                        o.antialias = r.Bool(v, "output.antialias");
+                      }
+                    });
+        } else if (key == "overlay") {
+          r.ForEach(value, "overlay", {"time", "time_format", "title"},
+                    [&](const std::string& k, const YAML::Node& v) {
+                      if (k == "time")
+                        scene.overlay.time = r.Bool(v, "overlay.time");
+                      else if (k == "time_format")
+                        scene.overlay.time_format = r.String(v, "overlay.time_format");
+                      else
+                        scene.overlay.title = r.String(v, "overlay.title");
+                    });
+        }
+      });
+
+  if (!have_poses) r.Fail(r.root(), "missing key 'poses' (the pose CSV of the run)");
+  if (!have_occupant)
+    r.Fail(r.root(), "missing key 'occupant' (the occupant YAML: segment geometry and colours)");
+  scene.occupant = LoadOccupant(r.File(occupant_node, "occupant"));
+
+  const double unit = scene.metres_per_unit;
+  if (const YAML::Node camera = r.root()["camera"]; camera.IsDefined()) {
+    CameraSpec& c = scene.camera;
+    r.ForEach(camera, "camera",
+              {"preset", "projection", "zoom", "azimuth_deg", "elevation_deg", "pan", "eye",
+               "target", "up", "fov_deg", "ortho_height"},
+              [&](const std::string& k, const YAML::Node& v) {
+                if (k == "preset") {
+                  c.preset = r.String(v, "camera.preset");
+                  const auto& names = CameraPresetNames();
+                  if (std::find(names.begin(), names.end(), c.preset) == names.end()) {
+                    std::vector<std::string_view> views(names.begin(), names.end());
+                    std::string message = "camera.preset must be one of " + Reader::Join(views) +
+                                          ", got '" + c.preset + "'";
+                    if (const auto near = NearestWord(c.preset, views))
+                      message += " (did you mean '" + *near + "'?)";
+                    r.Fail(v, message);
+                  }
+                } else if (k == "projection") {
+                  c.perspective = r.Choice<bool>(v, "camera.projection",
+                                                 {{"ortho", false}, {"perspective", true}});
+                } else if (k == "zoom") {
+                  c.zoom = r.Positive(v, "camera.zoom");
+                } else if (k == "azimuth_deg") {
+                  c.azimuth_deg = r.Number(v, "camera.azimuth_deg");
+                } else if (k == "elevation_deg") {
+                  c.elevation_deg = r.Number(v, "camera.elevation_deg");
+                  if (std::abs(c.elevation_deg) > 90)
+                    r.Fail(v, "camera.elevation_deg must be within -90..90");
+                } else if (k == "pan") {
+                  c.pan = r.Vector<2>(v, "camera.pan");
+                } else if (k == "eye") {
+                  c.eye = r.Vector<3>(v, "camera.eye") * unit;
+                } else if (k == "target") {
+                  c.target = r.Vector<3>(v, "camera.target") * unit;
+                } else if (k == "up") {
+                  c.up = r.Vector<3>(v, "camera.up");
+                  if (c.up->norm() < 1e-12) r.Fail(v, "camera.up must not be zero");
+                } else if (k == "fov_deg") {
+                  c.fov_deg = r.Positive(v, "camera.fov_deg");
+                  if (c.fov_deg >= 179) r.Fail(v, "camera.fov_deg must be below 179");
+                } else if (k == "ortho_height") {
+                  c.ortho_height = r.Positive(v, "camera.ortho_height") * unit;
+                }
+              });
+    if (c.target && !c.eye) r.Fail(camera, "camera.target needs camera.eye (the explicit camera)");
+    if (c.eye && !c.target) r.Fail(camera, "camera.eye needs camera.target (the explicit camera)");
+    if (c.eye && (*c.eye - *c.target).norm() < 1e-9)
+      r.Fail(camera, "camera.eye and camera.target are the same point");
+  }
+
+  for (const auto& item : objects) {
+    ObjectSpec object;
+    object.line = Reader::Line(item);
+    object.metres_per_unit = unit;
+    Placement placement;
+    bool have_geometry = false;
+    const std::string where = "objects entry at line " + std::to_string(object.line);
+    r.ForEach(item, where,
+              {"name", "geometry", "attach", "position", "bryant_deg", "color", "units"},
+              [&](const std::string& k, const YAML::Node& v) {
+                if (k == "name") {
+                  object.name = r.String(v, "name");
+                } else if (k == "geometry") {
+                  object.geometry = r.File(v, "geometry");
+                  have_geometry = true;
+                } else if (k == "attach") {
+                  object.attach = r.Choice<Attach>(
+                      v, "attach", {{"sled", Attach::kSled}, {"ground", Attach::kGround}});
+                } else if (k == "position") {
+                  placement.position = r.Vector<3>(v, "position");
+                } else if (k == "bryant_deg") {
+                  placement.angles = Degrees(r.Vector<3>(v, "bryant_deg"));
+                } else if (k == "color") {
+                  object.color = r.Color(v, "color");
+                } else {
+                  object.metres_per_unit = r.LengthUnit(v, "units");
+                }
+              });
+    if (!have_geometry) r.Fail(item, where + " has no geometry");
+    if (object.name.empty()) object.name = object.geometry.stem().string();
+    // The object's units apply to its geometry and its position alike.
+    object.placement = placement.ToPose(object.metres_per_unit);
+    scene.objects.push_back(std::move(object));
+  }
+  return scene;
+}
+
+}  // namespace crashreel

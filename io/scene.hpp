@@ -1,0 +1,106 @@
+#pragma once
+/// @file
+/// Scene and occupant YAML (DESIGN.md, issue 2's contract). The reader validates every key,
+/// resolves paths relative to the file, converts lengths to metres and angles to radians, and
+/// throws crashreel::Error "file:line: message" for anything wrong, suggesting the nearest key
+/// for a misspelt one.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/kinematics/pose.hpp"
+
+namespace crashreel {
+
+enum class ViewMode { kShaded, kWireframe, kHiddenLine };
+enum class RefFrame { kSled, kGround };
+enum class Attach { kSled, kGround };
+
+/// One occupant segment: geometry in its own frame, placed in the segment frame by `offset`.
+struct SegmentSpec {
+  std::string name;
+  std::filesystem::path geometry;
+  Eigen::Vector3f color{0.8f, 0.8f, 0.8f};
+  Pose offset;                 ///< X_SegGeom, metres
+  double metres_per_unit = 1;  ///< geometry length unit
+  int line = 0;                ///< where the segment is defined
+};
+
+struct OccupantSpec {
+  std::filesystem::path file;
+  std::vector<SegmentSpec> segments;
+};
+
+/// A rigid object (seat, floor, bulkhead) fixed to the sled or to the ground.
+struct ObjectSpec {
+  std::string name;
+  std::filesystem::path geometry;
+  Attach attach = Attach::kSled;
+  Pose placement;  ///< X_FrameObject, metres
+  Eigen::Vector3f color{0.6f, 0.6f, 0.65f};
+  double metres_per_unit = 1;
+  int line = 0;
+};
+
+struct ViewSpec {
+  ViewMode mode = ViewMode::kShaded;
+  RefFrame ref = RefFrame::kSled;
+  bool grid = true;
+  Eigen::Vector3f background{1, 1, 1};
+};
+
+/// Camera settings as written; unset optionals leave the choice to presets and fitting.
+/// Explicit coordinates are in the frame the camera rides (sled or ground), metres.
+struct CameraSpec {
+  std::string preset = "side";
+  bool perspective = false;
+  double zoom = 1;
+  double azimuth_deg = 0;
+  double elevation_deg = 0;
+  Eigen::Vector2d pan{0, 0};  ///< fractions of the view height (right, up)
+  std::optional<Eigen::Vector3d> eye, target, up;
+  double fov_deg = 30;
+  std::optional<double> ortho_height;  ///< metres
+  bool Explicit() const { return eye.has_value(); }
+};
+
+struct OutputSpec {
+  int width = 1280;
+  int height = 720;
+  int fps = 30;
+  double slowdown = 1;  ///< simulated seconds are stretched by this factor
+  int crf = 18;
+  std::string preset = "veryfast";
+  bool antialias = true;
+};
+
+struct OverlaySpec {
+  bool time = true;
+  std::string time_format = "t = %.3f s";
+  std::string title;
+};
+
+struct SceneSpec {
+  std::filesystem::path file;
+  std::string units = "m";
+  double metres_per_unit = 1;
+  std::filesystem::path poses;
+  std::optional<std::filesystem::path> sled;
+  OccupantSpec occupant;
+  std::vector<ObjectSpec> objects;
+  ViewSpec view;
+  CameraSpec camera;
+  OutputSpec output;
+  OverlaySpec overlay;
+};
+
+SceneSpec LoadScene(const std::filesystem::path& path);
+OccupantSpec LoadOccupant(const std::filesystem::path& path);
+
+/// The camera presets that `camera.preset` accepts.
+const std::vector<std::string>& CameraPresetNames();
+
+}  // namespace crashreel

@@ -1,0 +1,198 @@
+#include "io/scene.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "sim/kinematics/error.hpp"
+#include "sim/kinematics/units.hpp"
+#include "tests/test_support.hpp"
+
+namespace crashreel {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr const char* kOccupant =
+    "units: in\n"
+    "segments:\n"
+    "  head: { geometry: box.obj, color: \"#ff8000\", position: [1, 0, 0], bryant_deg: [0, 90, 0] "
+    "}\n"
+    "  neck: { geometry: box.obj }\n";
+
+class SceneFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = test::ScratchDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
+    test::WriteFile(dir_, "box.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    test::WriteFile(dir_, "poses.csv", "time_s,segment,x_m,y_m,z_m,phi1_deg,phi2_deg,phi3_deg\n");
+    test::WriteFile(dir_, "occupant.yaml", kOccupant);
+  }
+  std::filesystem::path Scene(const std::string& text) {
+    return test::WriteFile(dir_, "scene.yaml", text);
+  }
+  std::string ErrorOf(const std::string& text) {
+    try {
+      LoadScene(Scene(text));
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "(no error)";
+  }
+  std::filesystem::path dir_;
+};
+
+TEST_F(SceneFiles, ReadsEveryKey) {
+  const SceneSpec s = LoadScene(
+      Scene("poses: poses.csv\n"
+            "sled: poses.csv\n"
+            "occupant: occupant.yaml\n"
+            "units: mm\n"
+            "objects:\n"
+            "  - { name: seat, geometry: box.obj, attach: sled, position: [100, 0, 0], color: "
+            "\"#102030\" }\n"
+            "  - { geometry: box.obj, attach: ground, units: in, position: [1, 2, 3], bryant_deg: "
+            "[0, 0, 90] }\n"
+            "view: { mode: hidden-line, ref: ground, grid: false, background: \"#000000\" }\n"
+            "camera:\n"
+            "  preset: top\n"
+            "  projection: perspective\n"
+            "  zoom: 2\n"
+            "  azimuth_deg: 30\n"
+            "  elevation_deg: -10\n"
+            "  pan: [0.1, -0.2]\n"
+            "  eye: [0, -1000, 0]\n"
+            "  target: [0, 0, 0]\n"
+            "  up: [0, 0, -1]\n"
+            "  fov_deg: 40\n"
+            "  ortho_height: 500\n"
+            "output: { size: [640, 360], fps: 25, slowdown: 10, crf: 20, preset: medium }\n"
+            "overlay: { time: false, title: Test 2 }\n"));
+  EXPECT_EQ(s.poses, dir_ / "poses.csv");
+  ASSERT_TRUE(s.sled);
+  EXPECT_DOUBLE_EQ(s.metres_per_unit, 0.001);
+  ASSERT_EQ(s.occupant.segments.size(), 2u);
+  const SegmentSpec& head = s.occupant.segments[0];
+  EXPECT_EQ(head.name, "head");
+  EXPECT_EQ(head.geometry, dir_ / "box.obj");
+  EXPECT_DOUBLE_EQ(head.metres_per_unit, 0.0254);
+  EXPECT_TRUE(head.offset.p.isApprox(Eigen::Vector3d(0.0254, 0, 0)));
+  EXPECT_TRUE(head.offset.q.toRotationMatrix().isApprox(BryantToMatrix({0, kPi / 2, 0}), 1e-12));
+  EXPECT_TRUE(head.color.isApprox(Eigen::Vector3f(1.0f, 128 / 255.0f, 0.0f)));
+  ASSERT_EQ(s.objects.size(), 2u);
+  EXPECT_EQ(s.objects[0].name, "seat");
+  EXPECT_TRUE(s.objects[0].placement.p.isApprox(Eigen::Vector3d(0.1, 0, 0)));
+  EXPECT_EQ(s.objects[1].name, "box");
+  EXPECT_EQ(s.objects[1].attach, Attach::kGround);
+  EXPECT_TRUE(s.objects[1].placement.p.isApprox(Eigen::Vector3d(0.0254, 0.0508, 0.0762)));
+  EXPECT_EQ(s.view.mode, ViewMode::kHiddenLine);
+  EXPECT_EQ(s.view.ref, RefFrame::kGround);
+  EXPECT_FALSE(s.view.grid);
+  EXPECT_EQ(s.view.background, Eigen::Vector3f::Zero());
+  EXPECT_EQ(s.camera.preset, "top");
+  EXPECT_TRUE(s.camera.perspective);
+  EXPECT_TRUE(s.camera.eye->isApprox(Eigen::Vector3d(0, -1, 0)));
+  EXPECT_DOUBLE_EQ(*s.camera.ortho_height, 0.5);
+  EXPECT_EQ(s.camera.pan, Eigen::Vector2d(0.1, -0.2));
+  EXPECT_EQ(s.output.width, 640);
+  EXPECT_EQ(s.output.fps, 25);
+  EXPECT_EQ(s.output.slowdown, 10);
+  EXPECT_EQ(s.output.preset, "medium");
+  EXPECT_FALSE(s.overlay.time);
+  EXPECT_EQ(s.overlay.title, "Test 2");
+}
+
+TEST_F(SceneFiles, DefaultsForAMinimalScene) {
+  const SceneSpec s = LoadScene(Scene("poses: poses.csv\noccupant: occupant.yaml\n"));
+  EXPECT_FALSE(s.sled);
+  EXPECT_EQ(s.view.mode, ViewMode::kShaded);
+  EXPECT_EQ(s.output.width, 1280);
+  EXPECT_EQ(s.output.fps, 30);
+  EXPECT_EQ(s.camera.preset, "side");
+  EXPECT_FALSE(s.camera.Explicit());
+}
+
+struct BadScene {
+  const char* name;
+  const char* text;
+  const char* message;
+};
+
+const BadScene kBadScenes[] = {
+    {"misspelt_top_key", "poses: poses.csv\noccupant: occupant.yaml\ncamra: { zoom: 2 }\n",
+     "scene.yaml:3: unknown key 'camra' in the scene (did you mean 'camera'?)"},
+    {"misspelt_nested_key", "poses: poses.csv\noccupant: occupant.yaml\ncamera:\n  azimuth: 20\n",
+     "scene.yaml:4: unknown key 'azimuth' in camera (did you mean 'azimuth_deg'?)"},
+    {"unknown_far_key", "poses: poses.csv\noccupant: occupant.yaml\nview: { colour_scheme: 2 }\n",
+     "scene.yaml:3: unknown key 'colour_scheme' in view (known keys: mode, ref, grid, background)"},
+    {"yaml_syntax", "poses: poses.csv\noccupant: [occupant.yaml\n",
+     "scene.yaml:3: YAML syntax error"},
+    {"empty", "", "scene.yaml: empty file"},
+    {"not_a_map", "- a\n- b\n", "scene.yaml:1: expected a map of keys at the top level"},
+    {"missing_poses", "occupant: occupant.yaml\n", "scene.yaml:1: missing key 'poses'"},
+    {"missing_occupant", "poses: poses.csv\n", "scene.yaml:1: missing key 'occupant'"},
+    {"missing_file", "poses: nothere.csv\noccupant: occupant.yaml\n",
+     "scene.yaml:1: poses: file '"},
+    {"bad_mode", "poses: poses.csv\noccupant: occupant.yaml\nview: { mode: wirefame }\n",
+     "scene.yaml:3: view.mode must be one of shaded, wireframe, hidden-line, got 'wirefame' (did "
+     "you mean 'wireframe'?)"},
+    {"bad_ref", "poses: poses.csv\noccupant: occupant.yaml\nview:\n  ref: car\n",
+     "scene.yaml:4: view.ref must be one of sled, ground, got 'car'"},
+    {"bad_color", "poses: poses.csv\noccupant: occupant.yaml\nview: { background: white }\n",
+     "scene.yaml:3: view.background must be a colour \"#rrggbb\""},
+    {"bad_units", "poses: poses.csv\noccupant: occupant.yaml\nunits: inch\n",
+     "scene.yaml:3: units: unknown length unit 'inch' (use m, mm, cm, in, ft)"},
+    {"text_number", "poses: poses.csv\noccupant: occupant.yaml\ncamera:\n  zoom: big\n",
+     "scene.yaml:4: camera.zoom is not a number: 'big'"},
+    {"nan_number", "poses: poses.csv\noccupant: occupant.yaml\ncamera:\n  zoom: .nan\n",
+     "scene.yaml:4: camera.zoom is not a number: '.nan'"},
+    {"negative_zoom", "poses: poses.csv\noccupant: occupant.yaml\ncamera:\n  zoom: -1\n",
+     "scene.yaml:4: camera.zoom must be greater than 0"},
+    {"bad_size", "poses: poses.csv\noccupant: occupant.yaml\noutput:\n  size: [640]\n",
+     "scene.yaml:4: output.size must be [width, height]"},
+    {"fractional_fps", "poses: poses.csv\noccupant: occupant.yaml\noutput:\n  fps: 29.97\n",
+     "scene.yaml:4: output.fps must be a whole number from 1 to 240, got 29.97"},
+    {"bad_preset", "poses: poses.csv\noccupant: occupant.yaml\ncamera: { preset: sied }\n",
+     "camera.preset must be one of side, right, front, rear, top, iso, got 'sied' (did you mean "
+     "'side'?)"},
+    {"eye_without_target", "poses: poses.csv\noccupant: occupant.yaml\ncamera:\n  eye: [0, 1, 0]\n",
+     "scene.yaml:4: camera.eye needs camera.target"},
+    {"short_vector", "poses: poses.csv\noccupant: occupant.yaml\ncamera:\n  eye: [0, 1]\n",
+     "scene.yaml:4: camera.eye must be a list of 3 numbers"},
+    {"object_no_geometry",
+     "poses: poses.csv\noccupant: occupant.yaml\nobjects:\n  - { name: seat }\n",
+     "scene.yaml:4: objects entry at line 4 has no geometry"},
+    {"object_bad_attach",
+     "poses: poses.csv\noccupant: occupant.yaml\nobjects:\n  - { geometry: box.obj, attach: seat "
+     "}\n",
+     "scene.yaml:4: attach must be one of sled, ground, got 'seat'"},
+    {"object_misspelt",
+     "poses: poses.csv\noccupant: occupant.yaml\nobjects:\n  - geometry: box.obj\n    postion: [0, "
+     "0, 0]\n",
+     "scene.yaml:5: unknown key 'postion' in objects entry at line 4 (did you mean 'position'?)"},
+};
+
+class SceneBadInput : public SceneFiles, public ::testing::WithParamInterface<BadScene> {};
+
+TEST_P(SceneBadInput, NamesFileLineAndProblem) {
+  EXPECT_THAT(ErrorOf(GetParam().text), HasSubstr(GetParam().message));
+}
+
+INSTANTIATE_TEST_SUITE_P(Table, SceneBadInput, ::testing::ValuesIn(kBadScenes),
+                         [](const auto& row) { return std::string(row.param.name); });
+
+TEST_F(SceneFiles, OccupantErrorsNameTheOccupantFile) {
+  test::WriteFile(dir_, "occupant.yaml",
+                  "units: in\nsegments:\n  head: { geometry: box.obj, colr: \"#ffffff\" }\n");
+  EXPECT_THAT(
+      ErrorOf("poses: poses.csv\noccupant: occupant.yaml\n"),
+      HasSubstr("occupant.yaml:3: unknown key 'colr' in segment 'head' (did you mean 'color'?)"));
+  test::WriteFile(dir_, "occupant.yaml", "segments:\n  head: { geometry: box.obj }\n");
+  EXPECT_THAT(ErrorOf("poses: poses.csv\noccupant: occupant.yaml\n"),
+              HasSubstr("occupant.yaml:1: missing key 'units'"));
+  test::WriteFile(dir_, "occupant.yaml", "units: in\nsegments:\n  head: { geometry: gone.dxf }\n");
+  EXPECT_THAT(ErrorOf("poses: poses.csv\noccupant: occupant.yaml\n"),
+              HasSubstr("occupant.yaml:3: geometry: file '"));
+}
+
+}  // namespace
+}  // namespace crashreel
