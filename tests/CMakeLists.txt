@@ -4,11 +4,14 @@ set(CRASHREEL_TEST_OUTPUT_DIR ${CMAKE_BINARY_DIR}/test-output)
 file(MAKE_DIRECTORY ${CRASHREEL_TEST_OUTPUT_DIR})
 
 function(crashreel_test_suite name)
-  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "IMAGES" "LABEL" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_SOURCES)
     return()
   endif()
   add_executable(${name} ${ARG_SOURCES} ${PROJECT_SOURCE_DIR}/tests/test_support.cpp)
+  if(ARG_IMAGES)
+    target_sources(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/image_support.cpp)
+  endif()
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gmock GTest::gtest GTest::gtest_main
                         crashreel_warnings)
   target_compile_definitions(${name} PRIVATE
@@ -35,9 +38,9 @@ crashreel_test_suite(render_tests SOURCES ${render_tests} LIBS crashreel_render)
 
 # GL tests read golden images and geometry through io, so they link both peers.
 file(GLOB render_gl_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*_gl_test.cpp)
-crashreel_test_suite(render_gl_tests LABEL gl SOURCES ${render_gl_tests}
+crashreel_test_suite(render_gl_tests IMAGES LABEL gl SOURCES ${render_gl_tests}
                      LIBS crashreel_render crashreel_io)
 
 file(GLOB tools_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*_test.cpp)
-crashreel_test_suite(tools_tests LABEL gl SOURCES ${tools_tests}
+crashreel_test_suite(tools_tests IMAGES LABEL gl SOURCES ${tools_tests}
                      LIBS crashreel_cli PkgConfig::LIBAV)

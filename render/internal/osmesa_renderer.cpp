@@ -1,0 +1,350 @@
+// OSMesa back end. libOSMesa exports the GL entry points itself (linked alone, never with
+// libGL); GL_GLEXT_PROTOTYPES is set by the build.
+#include <GL/gl.h>
+#include <GL/glext.h>
+#include <GL/osmesa.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "render/renderer.hpp"
+#include "render/shading.hpp"
+#include "sim/kinematics/error.hpp"
+
+namespace crashreel::render {
+namespace {
+
+constexpr const char* kSurfaceVertex = R"(#version 330 core
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+uniform mat4 u_mvp;
+uniform mat3 u_normal_eye;
+out vec3 v_normal;
+void main() {
+  v_normal = u_normal_eye * a_normal;
+  gl_Position = u_mvp * vec4(a_position, 1.0);
+}
+)";
+
+// Two-sided: the normal is turned towards the viewer, so CAD faces of either winding light
+// alike. A key light from the upper left of the camera, a weaker fill from the lower right.
+constexpr const char* kSurfaceFragment = R"(#version 330 core
+in vec3 v_normal;
+uniform vec3 u_color;
+uniform int u_unlit;
+out vec4 frag_color;
+void main() {
+  if (u_unlit != 0) { frag_color = vec4(u_color, 1.0); return; }
+  vec3 n = normalize(v_normal);
+  if (!gl_FrontFacing) n = -n;
+  const vec3 key = normalize(vec3(-0.45, 0.6, 1.0));
+  const vec3 fill = normalize(vec3(0.6, -0.4, 0.8));
+  float diffuse = 0.68 * max(dot(n, key), 0.0) + 0.22 * max(dot(n, fill), 0.0);
+  vec3 h = normalize(key + vec3(0.0, 0.0, 1.0));
+  float specular = 0.18 * pow(max(dot(n, h), 0.0), 40.0);
+  vec3 c = u_color * (0.22 + diffuse) + vec3(specular);
+  frag_color = vec4(min(c, vec3(1.0)), 1.0);
+}
+)";
+
+constexpr const char* kLineVertex = R"(#version 330 core
+layout(location = 0) in vec3 a_position;
+uniform mat4 u_mvp;
+void main() { gl_Position = u_mvp * vec4(a_position, 1.0); }
+)";
+
+constexpr const char* kLineFragment = R"(#version 330 core
+uniform vec3 u_color;
+out vec4 frag_color;
+void main() { frag_color = vec4(u_color, 1.0); }
+)";
+
+GLuint Compile(GLenum type, const char* source) {
+  const GLuint shader = glCreateShader(type);
+  glShaderSource(shader, 1, &source, nullptr);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[2048];
+    glGetShaderInfoLog(shader, sizeof log, nullptr, log);
+    throw Error(std::string("internal: shader compile failed: ") + log);
+  }
+  return shader;
+}
+
+GLuint Link(const char* vertex, const char* fragment) {
+  const GLuint program = glCreateProgram();
+  const GLuint vs = Compile(GL_VERTEX_SHADER, vertex), fs = Compile(GL_FRAGMENT_SHADER, fragment);
+  glAttachShader(program, vs);
+  glAttachShader(program, fs);
+  glLinkProgram(program);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = 0;
+  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[2048];
+    glGetProgramInfoLog(program, sizeof log, nullptr, log);
+    throw Error(std::string("internal: shader link failed: ") + log);
+  }
+  return program;
+}
+
+struct GpuMesh {
+  GLuint surface_vao = 0, surface_vbo = 0;
+  GLsizei corners = 0;
+  GLuint line_vao = 0, line_vbo = 0, line_ebo = 0;
+  GLsizei edge_count = 0;  // indices of face outline edges, first in the element buffer
+  GLsizei line_count = 0;  // indices of free lines, after them
+};
+
+}  // namespace
+
+struct Renderer::Impl {
+  RendererOptions options;
+  OSMesaContext context = nullptr;
+  std::vector<unsigned char> default_buffer;  // OSMesa needs one; frames go to FBOs
+  GLuint draw_fbo = 0, draw_color = 0, draw_depth = 0;
+  GLuint resolve_fbo = 0, resolve_color = 0;
+  GLuint surface_program = 0, line_program = 0;
+  GLint s_mvp = -1, s_normal = -1, s_color = -1, s_unlit = -1, l_mvp = -1, l_color = -1;
+  float line_width = 1;
+  std::vector<GpuMesh> meshes;
+  std::vector<unsigned char> readback;
+
+  void MakeCurrent() {
+    if (!OSMesaMakeCurrent(context, default_buffer.data(), GL_UNSIGNED_BYTE, options.width,
+                           options.height))
+      throw Error("cannot make the OSMesa context current");
+  }
+};
+
+Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.options = options;
+  CRASHREEL_ASSERT(options.width > 0 && options.height > 0);
+  const int attributes[] = {OSMESA_FORMAT,
+                            OSMESA_RGBA,
+                            OSMESA_DEPTH_BITS,
+                            0,
+                            OSMESA_STENCIL_BITS,
+                            0,
+                            OSMESA_ACCUM_BITS,
+                            0,
+                            OSMESA_PROFILE,
+                            OSMESA_CORE_PROFILE,
+                            OSMESA_CONTEXT_MAJOR_VERSION,
+                            3,
+                            OSMESA_CONTEXT_MINOR_VERSION,
+                            3,
+                            0};
+  m.context = OSMesaCreateContextAttribs(attributes, nullptr);
+  if (!m.context) throw Error("cannot create an OSMesa OpenGL 3.3 core context");
+  m.default_buffer.resize(static_cast<std::size_t>(options.width) * options.height * 4);
+  m.MakeCurrent();
+
+  const GLsizei w = options.width, h = options.height;
+  if (options.antialias) {
+    glGenRenderbuffers(1, &m.draw_color);
+    glBindRenderbuffer(GL_RENDERBUFFER, m.draw_color);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, 4, GL_RGBA8, w, h);
+    glGenRenderbuffers(1, &m.draw_depth);
+    glBindRenderbuffer(GL_RENDERBUFFER, m.draw_depth);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, 4, GL_DEPTH_COMPONENT24, w, h);
+  } else {
+    glGenRenderbuffers(1, &m.draw_color);
+    glBindRenderbuffer(GL_RENDERBUFFER, m.draw_color);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+    glGenRenderbuffers(1, &m.draw_depth);
+    glBindRenderbuffer(GL_RENDERBUFFER, m.draw_depth);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
+  }
+  glGenFramebuffers(1, &m.draw_fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, m.draw_fbo);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, m.draw_color);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, m.draw_depth);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw Error("cannot create a " + std::to_string(w) + "x" + std::to_string(h) +
+                " off-screen framebuffer");
+  if (options.antialias) {
+    glGenRenderbuffers(1, &m.resolve_color);
+    glBindRenderbuffer(GL_RENDERBUFFER, m.resolve_color);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+    glGenFramebuffers(1, &m.resolve_fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, m.resolve_fbo);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                              m.resolve_color);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw Error("cannot create the resolve framebuffer");
+  }
+
+  m.surface_program = Link(kSurfaceVertex, kSurfaceFragment);
+  m.s_mvp = glGetUniformLocation(m.surface_program, "u_mvp");
+  m.s_normal = glGetUniformLocation(m.surface_program, "u_normal_eye");
+  m.s_color = glGetUniformLocation(m.surface_program, "u_color");
+  m.s_unlit = glGetUniformLocation(m.surface_program, "u_unlit");
+  m.line_program = Link(kLineVertex, kLineFragment);
+  m.l_mvp = glGetUniformLocation(m.line_program, "u_mvp");
+  m.l_color = glGetUniformLocation(m.line_program, "u_color");
+
+  // Lines one pixel wide at 720p, proportionally wider above, within what the driver offers.
+  GLfloat range[2] = {1, 1};
+  glGetFloatv(GL_ALIASED_LINE_WIDTH_RANGE, range);
+  m.line_width = std::clamp(static_cast<float>(h) / 720.0f, 1.0f, std::max(1.0f, range[1]));
+  m.line_width = std::round(m.line_width * 2) / 2;
+}
+
+Renderer::~Renderer() {
+  if (impl_ && impl_->context) OSMesaDestroyContext(impl_->context);
+}
+
+std::string Renderer::Description() const {
+  impl_->MakeCurrent();
+  auto text = [](GLenum name) {
+    const auto* s = reinterpret_cast<const char*>(glGetString(name));
+    return std::string(s ? s : "?");
+  };
+  return text(GL_RENDERER) + ", OpenGL " + text(GL_VERSION);
+}
+
+std::size_t Renderer::AddMesh(const Mesh& mesh) {
+  Impl& m = *impl_;
+  m.MakeCurrent();
+  const ShadingMesh s = PrepareShading(mesh);
+  GpuMesh g;
+  glGenVertexArrays(1, &g.surface_vao);
+  glBindVertexArray(g.surface_vao);
+  glGenBuffers(1, &g.surface_vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, g.surface_vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.corners.size() * sizeof(ShadingVertex)),
+               s.corners.data(), GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(ShadingVertex),
+                        reinterpret_cast<void*>(offsetof(ShadingVertex, position)));
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(ShadingVertex),
+                        reinterpret_cast<void*>(offsetof(ShadingVertex, normal)));
+  g.corners = static_cast<GLsizei>(s.corners.size());
+
+  std::vector<std::uint32_t> indices = s.edge_indices;
+  indices.insert(indices.end(), s.line_indices.begin(), s.line_indices.end());
+  glGenVertexArrays(1, &g.line_vao);
+  glBindVertexArray(g.line_vao);
+  glGenBuffers(1, &g.line_vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, g.line_vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.points.size() * sizeof(s.points[0])),
+               s.points.data(), GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(s.points[0]), nullptr);
+  glGenBuffers(1, &g.line_ebo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.line_ebo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * 4), indices.data(),
+               GL_STATIC_DRAW);
+  g.edge_count = static_cast<GLsizei>(s.edge_indices.size());
+  g.line_count = static_cast<GLsizei>(s.line_indices.size());
+  glBindVertexArray(0);
+  m.meshes.push_back(g);
+  return m.meshes.size() - 1;
+}
+
+void Renderer::Draw(const DrawList& list, Image* out) {
+  Impl& m = *impl_;
+  m.MakeCurrent();
+  const int w = m.options.width, h = m.options.height;
+  glBindFramebuffer(GL_FRAMEBUFFER, m.draw_fbo);
+  glViewport(0, 0, w, h);
+  const Eigen::Vector3f& bg = list.style.background;
+  glClearColor(bg.x(), bg.y(), bg.z(), 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDisable(GL_CULL_FACE);
+  glLineWidth(m.line_width);
+
+  const Eigen::Matrix4f view = ViewMatrix(list.camera);
+  const Eigen::Matrix4f projection =
+      ProjectionMatrix(list.camera, static_cast<double>(w) / static_cast<double>(h));
+  const Mode mode = list.style.mode;
+
+  auto draw_surfaces = [&](bool unlit) {
+    glUseProgram(m.surface_program);
+    glUniform1i(m.s_unlit, unlit ? 1 : 0);
+    for (const DrawItem& item : list.items) {
+      const GpuMesh& g = m.meshes.at(item.mesh);
+      if (g.corners == 0) continue;
+      const Eigen::Matrix4f mv = view * item.model;
+      const Eigen::Matrix4f mvp = projection * mv;
+      const Eigen::Matrix3f normal = mv.topLeftCorner<3, 3>();  // rigid: rotation only
+      glUniformMatrix4fv(m.s_mvp, 1, GL_FALSE, mvp.data());
+      glUniformMatrix3fv(m.s_normal, 1, GL_FALSE, normal.data());
+      const Eigen::Vector3f c = unlit ? bg : item.color;
+      glUniform3f(m.s_color, c.x(), c.y(), c.z());
+      glBindVertexArray(g.surface_vao);
+      glDrawArrays(GL_TRIANGLES, 0, g.corners);
+    }
+  };
+  // Face edges (wireframe, hidden-line) and free lines (every mode).
+  auto draw_lines = [&](bool with_edges) {
+    glUseProgram(m.line_program);
+    for (const DrawItem& item : list.items) {
+      const GpuMesh& g = m.meshes.at(item.mesh);
+      const GLsizei first = with_edges ? 0 : g.edge_count;
+      const GLsizei count = (with_edges ? g.edge_count : 0) + g.line_count;
+      if (count == 0) continue;
+      const Eigen::Matrix4f mvp = projection * view * item.model;
+      glUniformMatrix4fv(m.l_mvp, 1, GL_FALSE, mvp.data());
+      // Hidden-line edges are darkened so light colours stay visible on the background-filled
+      // faces; wireframe keeps the segment colour.
+      const Eigen::Vector3f c =
+          mode == Mode::kHiddenLine ? Eigen::Vector3f(item.color * 0.7f) : item.color;
+      glUniform3f(m.l_color, c.x(), c.y(), c.z());
+      glBindVertexArray(g.line_vao);
+      glDrawElements(GL_LINES, count, GL_UNSIGNED_INT,
+                     reinterpret_cast<void*>(static_cast<std::uintptr_t>(first) * 4));
+    }
+  };
+
+  switch (mode) {
+    case Mode::kShaded:
+      draw_surfaces(false);
+      draw_lines(false);
+      break;
+    case Mode::kWireframe:
+      draw_lines(true);
+      break;
+    case Mode::kHiddenLine:
+      // Faces in the background colour fill the depth buffer, pushed back a little so the
+      // edges lying on them win the depth test.
+      glEnable(GL_POLYGON_OFFSET_FILL);
+      glPolygonOffset(1.0f, 1.0f);
+      draw_surfaces(true);
+      glDisable(GL_POLYGON_OFFSET_FILL);
+      draw_lines(true);
+      break;
+  }
+  glBindVertexArray(0);
+
+  GLuint read_fbo = m.draw_fbo;
+  if (m.options.antialias) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, m.draw_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.resolve_fbo);
+    glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    read_fbo = m.resolve_fbo;
+  }
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, read_fbo);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  const std::size_t row = static_cast<std::size_t>(w) * 4;
+  m.readback.resize(row * h);
+  // RGBA / UNSIGNED_BYTE is a plain copy on llvmpipe (other layouts are 4-8x slower).
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, m.readback.data());
+  if (out->width != w || out->height != h) *out = Image(w, h);
+  for (int y = 0; y < h; ++y)  // GL rows are bottom-up
+    std::memcpy(out->rgba.data() + row * y, m.readback.data() + row * (h - 1 - y), row);
+}
+
+}  // namespace crashreel::render

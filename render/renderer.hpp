@@ -1,0 +1,41 @@
+#pragma once
+/// @file
+/// The off-screen back end (MuJoCo's mjr half): OSMesa, OpenGL 4.5 core on llvmpipe. Meshes are
+/// uploaded once; each frame only transforms, colours and the camera change.
+
+#include <cstddef>
+#include <memory>
+#include <string>
+
+#include "render/scene.hpp"
+#include "sim/kinematics/mesh.hpp"
+
+namespace crashreel::render {
+
+struct RendererOptions {
+  int width = 1280;
+  int height = 720;
+  bool antialias = true;  ///< 4x MSAA (the only count llvmpipe offers)
+};
+
+class Renderer {
+ public:
+  /// Throws crashreel::Error if no off-screen GL context can be made.
+  explicit Renderer(const RendererOptions& options);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// Uploads a mesh; returns the index DrawItem::mesh refers to (0, 1, 2... in call order).
+  std::size_t AddMesh(const Mesh& mesh);
+  /// Draws one frame into `out` (resized to the renderer's size), rows top to bottom.
+  void Draw(const DrawList& list, Image* out);
+  /// GL_RENDERER and GL_VERSION, for `crashreel info` and bug reports.
+  std::string Description() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace crashreel::render

@@ -1,0 +1,115 @@
+#include "render/scene.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+
+#include "sim/kinematics/error.hpp"
+
+namespace crashreel::render {
+namespace {
+
+// The mesh vertices that lie furthest out along 98 directions: a small point set whose bounds
+// under any rotation are within a few percent of the whole mesh's (the eight corners of the
+// local box would overestimate long rotated segments by up to 70 %).
+std::vector<Eigen::Vector3d> SupportPoints(const Mesh& mesh) {
+  std::vector<char> used(mesh.positions.size(), 0);
+  for (const auto& t : mesh.triangles)
+    for (auto i : t) used[i] = 1;
+  for (const auto& e : mesh.edges)
+    for (auto i : e) used[i] = 1;
+  std::vector<std::uint32_t> best;
+  for (int a = -2; a <= 2; ++a)
+    for (int b = -2; b <= 2; ++b)
+      for (int c = -2; c <= 2; ++c) {
+        if (std::max({std::abs(a), std::abs(b), std::abs(c)}) != 2) continue;
+        const Eigen::Vector3f d(static_cast<float>(a), static_cast<float>(b),
+                                static_cast<float>(c));
+        float top = -1e30f;
+        std::int64_t arg = -1;
+        for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+          if (!used[i]) continue;
+          const float v = d.dot(mesh.positions[i]);
+          if (v > top) top = v, arg = static_cast<std::int64_t>(i);
+        }
+        if (arg >= 0) best.push_back(static_cast<std::uint32_t>(arg));
+      }
+  std::sort(best.begin(), best.end());
+  best.erase(std::unique(best.begin(), best.end()), best.end());
+  std::vector<Eigen::Vector3d> points;
+  for (auto i : best) points.push_back(mesh.positions[i].cast<double>());
+  return points;
+}
+
+}  // namespace
+
+Pose Model::BodyPose(const Body& body, double t, Frame frame) const {
+  // X_GroundSled, identity without a sled track (the sled then stands still).
+  const Pose ground_sled = sled ? sled->Sample(t) : Pose{};
+  Pose in_sled;  // X_SledGeometry, for bodies that ride the sled
+  switch (body.anchor) {
+    case Anchor::kSegment: {
+      const SegmentTrack* track = poses.Find(body.segment);
+      CRASHREEL_ASSERT(track != nullptr);
+      in_sled = track->Sample(t) * body.offset;
+      break;
+    }
+    case Anchor::kSled:
+      in_sled = body.offset;
+      break;
+    case Anchor::kGround:
+      return frame == Frame::kGround ? body.offset : ground_sled.Inverse() * body.offset;
+  }
+  return frame == Frame::kGround ? ground_sled * in_sled : in_sled;
+}
+
+DrawList BuildDrawList(const Model& model, double t, Frame frame, const Camera& camera,
+                       const Style& style) {
+  DrawList list;
+  list.camera = camera;
+  list.style = style;
+  list.items.reserve(model.bodies.size());
+  for (const Body& body : model.bodies) {
+    list.items.push_back(
+        {body.mesh, model.BodyPose(body, t, frame).Matrix().cast<float>(), body.color});
+  }
+  return list;
+}
+
+Eigen::AlignedBox3d AnimationBounds(const Model& model, const std::vector<Mesh>& meshes,
+                                    TimeRange range, Frame frame, int samples) {
+  std::vector<double> times;
+  for (int i = 0; i < samples; ++i)
+    times.push_back(range.start + (range.end - range.start) * i / std::max(1, samples - 1));
+  // The sampled instants of the tracks carry the extremes of the motion.
+  auto add_track_times = [&](const SegmentTrack& track) {
+    for (double t : track.times)
+      if (range.Contains(t)) times.push_back(t);
+  };
+  for (const auto& [name, track] : model.poses.segments) add_track_times(track);
+  if (model.sled) add_track_times(*model.sled);
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  // Keep the cost bounded on long, finely sampled runs.
+  if (times.size() > 2000) {
+    std::vector<double> thinned;
+    const double step = static_cast<double>(times.size() - 1) / 1999;
+    for (int i = 0; i < 2000; ++i) thinned.push_back(times[static_cast<std::size_t>(i * step)]);
+    times.swap(thinned);
+  }
+
+  Eigen::AlignedBox3d box;
+  for (const Body& body : model.bodies) {
+    const std::vector<Eigen::Vector3d> hull = SupportPoints(meshes.at(body.mesh));
+    if (hull.empty()) continue;
+    const bool moves = body.anchor == Anchor::kSegment ||
+                       (model.sled && (body.anchor == Anchor::kSled) == (frame == Frame::kGround));
+    const std::size_t n = moves ? times.size() : 1;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Pose x = model.BodyPose(body, times[i], frame);
+      for (const Eigen::Vector3d& r : hull) box.extend(x * r);
+    }
+  }
+  return box;
+}
+
+}  // namespace crashreel::render

@@ -1,0 +1,71 @@
+#pragma once
+/// @file
+/// GL-free scene building (MuJoCo's mjv half): a model of rigid bodies moved by pose tracks,
+/// turned into a draw list for one instant in the chosen reference frame. Unit tests inspect
+/// draw lists without GL; the back end (renderer.hpp) only draws them.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "render/camera.hpp"
+#include "sim/kinematics/mesh.hpp"
+#include "sim/kinematics/pose_track.hpp"
+
+namespace crashreel::render {
+
+enum class Mode { kShaded, kWireframe, kHiddenLine };
+/// The frame the camera rides: the sled (occupant moves relative to the seat) or the ground.
+enum class Frame { kSled, kGround };
+/// What a body is fixed to.
+enum class Anchor { kSegment, kSled, kGround };
+
+struct Body {
+  std::string name;
+  std::size_t mesh = 0;  ///< index into the mesh list given to the renderer
+  Anchor anchor = Anchor::kSled;
+  std::string segment;  ///< for kSegment: the pose-track segment that moves it
+  Pose offset;          ///< X_AnchorGeometry: geometry frame in the segment/sled/ground frame
+  Eigen::Vector3f color{0.8f, 0.8f, 0.8f};
+};
+
+/// Bodies plus the motion that drives them. Occupant poses are in the sled frame; the sled
+/// track (optional) is the sled frame in the ground frame.
+struct Model {
+  std::vector<Body> bodies;
+  PoseTrack poses;
+  std::optional<SegmentTrack> sled;
+
+  /// X_FrameGeometry of a body at time t (seconds).
+  Pose BodyPose(const Body& body, double t, Frame frame) const;
+};
+
+struct Style {
+  Mode mode = Mode::kShaded;
+  Eigen::Vector3f background{1, 1, 1};
+};
+
+struct DrawItem {
+  std::size_t mesh = 0;
+  Eigen::Matrix4f model;  ///< geometry -> camera frame (metres)
+  Eigen::Vector3f color;
+};
+
+struct DrawList {
+  std::vector<DrawItem> items;
+  Camera camera;
+  Style style;
+};
+
+DrawList BuildDrawList(const Model& model, double t, Frame frame, const Camera& camera,
+                       const Style& style);
+
+/// Bounds of every body over `samples` instants spread over `range` (and every pose sample in
+/// it), in the given frame: what the framing must keep in view for the whole animation.
+Eigen::AlignedBox3d AnimationBounds(const Model& model, const std::vector<Mesh>& meshes,
+                                    TimeRange range, Frame frame, int samples = 200);
+
+}  // namespace crashreel::render

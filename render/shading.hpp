@@ -1,0 +1,31 @@
+#pragma once
+/// @file
+/// Turning a plain mesh into what the GPU draws (GL-free, tested on its own): per-corner
+/// normals smoothed within a crease angle, oriented by each face's own winding because CAD faces
+/// have no reliable winding (the shader then lights both sides), and the edges split into
+/// outline edges of faces and free lines (DXF LINE entities) that are drawn in every mode.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "sim/kinematics/mesh.hpp"
+
+namespace crashreel::render {
+
+struct ShadingVertex {
+  std::array<float, 3> position;
+  std::array<float, 3> normal;
+};
+
+struct ShadingMesh {
+  std::vector<ShadingVertex> corners;        ///< 3 per triangle, in triangle order
+  std::vector<std::array<float, 3>> points;  ///< edge end points (welded positions)
+  std::vector<std::uint32_t> edge_indices;   ///< pairs into points: face outline edges
+  std::vector<std::uint32_t> line_indices;   ///< pairs into points: lines of no face
+};
+
+/// `crease_deg`: faces meeting at a sharper angle keep a hard edge.
+ShadingMesh PrepareShading(const Mesh& mesh, double crease_deg = 35.0);
+
+}  // namespace crashreel::render

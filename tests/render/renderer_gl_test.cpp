@@ -1,0 +1,170 @@
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "render/renderer.hpp"
+#include "sim/kinematics/units.hpp"
+#include "tests/image_support.hpp"
+#include "tests/render/test_meshes.hpp"
+
+namespace crashreel::render {
+namespace {
+
+// Orthographic camera on -y looking at +y with up -z: image right is -x, image up is -z.
+Camera SideCamera(double ortho_height) {
+  Camera c;
+  c.eye = {0, -10, 0};
+  c.target = {0, 0, 0};
+  c.up = {0, 0, -1};
+  c.projection = Projection::kOrthographic;
+  c.ortho_height = ortho_height;
+  c.near_clip = 1;
+  c.far_clip = 20;
+  return c;
+}
+
+Model OneBody(std::size_t mesh, const Pose& offset = {}) {
+  Model model;
+  model.bodies.push_back({"b", mesh, Anchor::kSled, "", offset, {0.9f, 0.3f, 0.1f}});
+  return model;
+}
+
+TEST(RendererGl, ExactPixelsOfAnAxisAlignedSquare) {
+  // 64x64, ortho height 4 m: 16 px per metre. A 1 m square at the origin covers pixel columns
+  // and rows 24..39 exactly (pixel centres are 0.5 px inside its edges), no anti-aliasing.
+  Renderer renderer({64, 64, false});
+  Mesh square;
+  test::AddQuad(&square, {-0.5f, 0, -0.5f}, {0.5f, 0, -0.5f}, {0.5f, 0, 0.5f}, {-0.5f, 0, 0.5f});
+  // A marker 0.25 m square at x = +1.25 (image left, since image right is -x) and z = -1.25
+  // (image up): columns and rows 32 - 16 * 1.375 = 10 .. 32 - 16 * 1.125 - 1 = 13.
+  test::AddQuad(&square, {1.125f, 0, -1.375f}, {1.375f, 0, -1.375f}, {1.375f, 0, -1.125f},
+                {1.125f, 0, -1.125f});
+  const std::size_t id = renderer.AddMesh(square);
+  Style style;
+  style.background = {10 / 255.0f, 20 / 255.0f, 30 / 255.0f};
+  Image image;
+  renderer.Draw(BuildDrawList(OneBody(id), 0, Frame::kSled, SideCamera(4), style), &image);
+  ASSERT_EQ(image.width, 64);
+  ASSERT_EQ(image.height, 64);
+  auto is_background = [&](int x, int y) {
+    const auto* p = image.Pixel(x, y);
+    return p[0] == 10 && p[1] == 20 && p[2] == 30;
+  };
+  EXPECT_TRUE(is_background(0, 0));
+  EXPECT_TRUE(is_background(63, 63));
+  EXPECT_TRUE(is_background(63, 0));
+  const std::uint8_t* centre = image.Pixel(32, 32);
+  for (int y = 0; y < 64; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      const bool in_square = x >= 24 && x <= 39 && y >= 24 && y <= 39;
+      const bool in_marker = x >= 10 && x <= 13 && y >= 10 && y <= 13;
+      if (in_square || in_marker) {
+        // A flat face under orthographic light is one colour.
+        EXPECT_EQ(std::memcmp(image.Pixel(x, y), centre, 3), 0) << x << "," << y;
+      } else {
+        EXPECT_TRUE(is_background(x, y)) << x << "," << y;
+      }
+    }
+  }
+  // The lit colour keeps the hue of the body colour (red > green > blue).
+  EXPECT_GT(centre[0], centre[1]);
+  EXPECT_GT(centre[1], centre[2]);
+}
+
+TEST(RendererGl, BothWindingsLightAlike) {
+  // Two-sided shading: the same square with reversed winding gives the same pixels.
+  Renderer renderer({32, 32, false});
+  Mesh a, b;
+  test::AddQuad(&a, {-0.5f, 0, -0.5f}, {0.5f, 0, -0.5f}, {0.5f, 0, 0.5f}, {-0.5f, 0, 0.5f});
+  test::AddQuad(&b, {-0.5f, 0, 0.5f}, {0.5f, 0, 0.5f}, {0.5f, 0, -0.5f}, {-0.5f, 0, -0.5f});
+  const std::size_t ia = renderer.AddMesh(a), ib = renderer.AddMesh(b);
+  Image image_a, image_b;
+  renderer.Draw(BuildDrawList(OneBody(ia), 0, Frame::kSled, SideCamera(2), {}), &image_a);
+  renderer.Draw(BuildDrawList(OneBody(ib), 0, Frame::kSled, SideCamera(2), {}), &image_b);
+  EXPECT_EQ(image_a.rgba, image_b.rgba);
+  EXPECT_LT(test::CountColor(image_a, 255, 255, 255), 32 * 32 - 200);
+}
+
+TEST(RendererGl, PosedSegmentMatchesPreTransformedMesh) {
+  // The mesh posed by X = (p, Bryant angles) must draw like the same mesh with X applied to
+  // its vertices, posed at identity.
+  const Mesh local = test::Merge(test::Box({-0.3f, -0.2f, -0.4f}, {0.3f, 0.2f, 0.4f}),
+                                 test::Ellipsoid({0.3f, 0, -0.5f}, {0.15f, 0.1f, 0.2f}));
+  const Pose x =
+      Pose::FromBryant({0.2, 0.1, -0.3}, {20 * kDegToRad, -35 * kDegToRad, 50 * kDegToRad});
+  Mesh moved = local;
+  for (auto& p : moved.positions) p = (x * p.cast<double>()).cast<float>();
+
+  Renderer renderer({160, 120, true});
+  const std::size_t i_local = renderer.AddMesh(local), i_moved = renderer.AddMesh(moved);
+  for (Mode mode : {Mode::kShaded, Mode::kWireframe, Mode::kHiddenLine}) {
+    Style style;
+    style.mode = mode;
+    Image posed, pre;
+    renderer.Draw(BuildDrawList(OneBody(i_local, x), 0, Frame::kSled, SideCamera(2.5), style),
+                  &posed);
+    renderer.Draw(BuildDrawList(OneBody(i_moved), 0, Frame::kSled, SideCamera(2.5), style), &pre);
+    const test::Comparison c = test::Compare(posed, pre, 8);
+    // Float rounding of the two vertex paths can move an edge by a sample: a few pixels.
+    EXPECT_LT(c.diff_fraction, 0.002) << static_cast<int>(mode);
+    EXPECT_GT(c.psnr_db, 40) << static_cast<int>(mode);
+    EXPECT_LT(test::CountColor(posed, 255, 255, 255), 160 * 120 - 300);  // something drawn
+  }
+}
+
+// A small scene for the golden images: a box "seat" and an ellipsoid "head" tilted by Bryant
+// angles, seen from a three-quarter perspective camera.
+class GoldenScene : public ::testing::Test {
+ protected:
+  void Render(Mode mode, Image* image) {
+    Renderer renderer({160, 120, true});
+    Model model;
+    const std::size_t seat =
+        renderer.AddMesh(test::Box({-0.25f, -0.25f, -0.05f}, {0.25f, 0.25f, 0.05f}));
+    const std::size_t head = renderer.AddMesh(test::Ellipsoid({0, 0, 0}, {0.1f, 0.08f, 0.13f}));
+    model.bodies.push_back(
+        {"seat", seat, Anchor::kSled, "", Pose::FromBryant({0, 0, 0.1}, {}), {0.3f, 0.4f, 0.8f}});
+    model.bodies.push_back({"head",
+                            head,
+                            Anchor::kSled,
+                            "",
+                            Pose::FromBryant({0.05, 0, -0.2}, {0.2, -0.4, 0.1}),
+                            {0.95f, 0.75f, 0.3f}});
+    Camera camera;
+    camera.eye = {1.2, -1.0, -0.8};
+    camera.target = {0, 0, -0.05};
+    camera.projection = Projection::kPerspective;
+    camera.fov_deg = 30;
+    camera.near_clip = 0.5;
+    camera.far_clip = 4;
+    Style style;
+    style.mode = mode;
+    style.background = {0.95f, 0.95f, 0.95f};
+    renderer.Draw(BuildDrawList(model, 0, Frame::kSled, camera, style), image);
+  }
+};
+
+// llvmpipe is deterministic on one machine kind; the tolerance absorbs rounding differences
+// of another LLVM build at anti-aliased edges (a few percent of edge pixels).
+const test::Tolerance kGoldenTolerance{8, 0.005};
+
+TEST_F(GoldenScene, Shaded) {
+  Image image;
+  Render(Mode::kShaded, &image);
+  EXPECT_EQ(test::MatchesBaseline(image, "render_shaded", kGoldenTolerance), "");
+}
+
+TEST_F(GoldenScene, Wireframe) {
+  Image image;
+  Render(Mode::kWireframe, &image);
+  EXPECT_EQ(test::MatchesBaseline(image, "render_wireframe", kGoldenTolerance), "");
+}
+
+TEST_F(GoldenScene, HiddenLine) {
+  Image image;
+  Render(Mode::kHiddenLine, &image);
+  EXPECT_EQ(test::MatchesBaseline(image, "render_hidden_line", kGoldenTolerance), "");
+}
+
+}  // namespace
+}  // namespace crashreel::render
