@@ -1,14 +1,448 @@
 #include "tools/crashreel/cli.hpp"
 
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
 #include <ostream>
+#include <set>
+
+#include "io/output_file.hpp"
+#include "io/png.hpp"
+#include "io/text.hpp"
+#include "io/video.hpp"
+#include "render/renderer.hpp"
+#include "sim/kinematics/error.hpp"
+#include "tools/crashreel/scene_setup.hpp"
 
 namespace crashreel::cli {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: crashreel <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  demo [-o DIR]                        render the bundled example run: DIR/movie.mp4 and\n"
+    "                                       DIR/stills/*.png (default DIR: ./crashreel-demo)\n"
+    "  render SCENE.yaml -o OUT.mp4         H.264 movie (or -o DIR/%05d.png: image sequence)\n"
+    "         [--from T0] [--to T1]         a window of the run (seconds, or e.g. 85ms)\n"
+    "  still SCENE.yaml --time T -o OUT.png report still at simulation time T (or --frame N)\n"
+    "  info SCENE.yaml                      validate and summarise the scene\n"
+    "\n"
+    "overrides of scene keys (render, still, info):\n"
+    "  --size WxH  --fps N  --slowdown K  --crf N  --preset NAME (x264)\n"
+    "  --mode shaded|wireframe|hidden-line  --ref sled|ground  --camera PRESET\n"
+    "  --no-grid  --no-time  --no-aa\n"
+    "\n"
+    "other: --help, --version\n";
+
+struct Flag {
+  std::string_view name;
+  bool takes_value;
+};
+
+struct Arguments {
+  std::vector<std::string> positional;
+  std::map<std::string, std::string> values;
+  std::set<std::string> switches;
+
+  const std::string* Value(const std::string& name) const {
+    const auto it = values.find(name);
+    return it == values.end() ? nullptr : &it->second;
+  }
+  bool Has(const std::string& name) const { return switches.count(name) || values.count(name); }
+};
+
+const std::vector<Flag> kOverrideFlags = {
+    {"--size", true},     {"--fps", true},     {"--slowdown", true}, {"--crf", true},
+    {"--preset", true},   {"--mode", true},    {"--ref", true},      {"--camera", true},
+    {"--no-grid", false}, {"--no-time", false}, {"--no-aa", false}};
+
+Arguments Parse(const std::string& command, const std::vector<std::string>& args,
+                std::vector<Flag> flags) {
+  Arguments out;
+  std::vector<std::string_view> names;
+  for (const Flag& f : flags) names.push_back(f.name);
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    std::string arg = args[i];
+    if (arg == "-o") arg = "--output";
+    if (arg.size() < 2 || arg[0] != '-') {
+      out.positional.push_back(arg);
+      continue;
+    }
+    std::string value;
+    bool inline_value = false;
+    if (const auto eq = arg.find('='); eq != std::string::npos && arg.starts_with("--")) {
+      value = arg.substr(eq + 1);
+      arg = arg.substr(0, eq);
+      inline_value = true;
+    }
+    const auto flag = std::find_if(flags.begin(), flags.end(),
+                                   [&](const Flag& f) { return f.name == arg; });
+    if (flag == flags.end()) {
+      std::string message = "unknown option '" + arg + "' for '" + command + "'";
+      if (const auto near = NearestWord(arg, names)) message += " (did you mean '" + *near + "'?)";
+      throw UsageError(message + "; see crashreel --help");
+    }
+    if (!flag->takes_value) {
+      if (inline_value) throw UsageError("option " + arg + " takes no value");
+      out.switches.insert(arg);
+      continue;
+    }
+    if (!inline_value) {
+      if (i + 1 >= args.size()) throw UsageError("option " + arg + " needs a value");
+      value = args[++i];
+    }
+    if (out.values.count(arg)) throw UsageError("option " + arg + " is given twice");
+    out.values[arg] = value;
+  }
+  return out;
+}
+
+double ParseSeconds(const std::string& flag, const std::string& text) {
+  std::string_view s = text;
+  double scale = 1;
+  if (s.ends_with("ms")) {
+    s.remove_suffix(2);
+    scale = 1e-3;
+  } else if (s.ends_with("s")) {
+    s.remove_suffix(1);
+  }
+  const auto v = ParseDouble(s);
+  if (!v || !std::isfinite(*v))
+    throw UsageError(flag + " needs a time in seconds (e.g. 0.085 or 85ms), got '" + text + "'");
+  return *v * scale;
+}
+
+double ParsePositive(const std::string& flag, const std::string& text) {
+  const auto v = ParseDouble(text);
+  if (!v || !std::isfinite(*v) || *v <= 0)
+    throw UsageError(flag + " needs a number greater than 0, got '" + text + "'");
+  return *v;
+}
+
+int ParseInt(const std::string& flag, const std::string& text, int lo, int hi) {
+  const auto v = ParseDouble(text);
+  if (!v || *v != std::floor(*v) || *v < lo || *v > hi)
+    throw UsageError(flag + " needs a whole number from " + std::to_string(lo) + " to " +
+                     std::to_string(hi) + ", got '" + text + "'");
+  return static_cast<int>(*v);
+}
+
+template <typename E>
+E ParseChoice(const std::string& flag, const std::string& text,
+              std::initializer_list<std::pair<std::string_view, E>> choices) {
+  std::vector<std::string_view> names;
+  std::string list;
+  for (const auto& [name, value] : choices) {
+    if (text == name) return value;
+    names.push_back(name);
+    list += (list.empty() ? "" : ", ") + std::string(name);
+  }
+  std::string message = flag + " must be one of " + list + ", got '" + text + "'";
+  if (const auto near = NearestWord(text, names)) message += " (did you mean '" + *near + "'?)";
+  throw UsageError(message);
+}
+
+void ApplyOverrides(const Arguments& a, SceneSpec* spec) {
+  if (const auto* v = a.Value("--size")) {
+    const auto x = v->find('x');
+    if (x == std::string::npos) throw UsageError("--size needs WxH, e.g. 1280x720, got '" + *v + "'");
+    spec->output.width = ParseInt("--size", v->substr(0, x), 16, 8192);
+    spec->output.height = ParseInt("--size", v->substr(x + 1), 16, 8192);
+  }
+  if (const auto* v = a.Value("--fps")) spec->output.fps = ParseInt("--fps", *v, 1, 240);
+  if (const auto* v = a.Value("--slowdown")) spec->output.slowdown = ParsePositive("--slowdown", *v);
+  if (const auto* v = a.Value("--crf")) spec->output.crf = ParseInt("--crf", *v, 0, 51);
+  if (const auto* v = a.Value("--preset")) spec->output.preset = *v;
+  if (const auto* v = a.Value("--mode"))
+    spec->view.mode = ParseChoice<ViewMode>("--mode", *v,
+                                            {{"shaded", ViewMode::kShaded},
+                                             {"wireframe", ViewMode::kWireframe},
+                                             {"hidden-line", ViewMode::kHiddenLine}});
+  if (const auto* v = a.Value("--ref"))
+    spec->view.ref = ParseChoice<RefFrame>("--ref", *v,
+                                           {{"sled", RefFrame::kSled}, {"ground", RefFrame::kGround}});
+  if (const auto* v = a.Value("--camera")) {
+    const auto& names = CameraPresetNames();
+    if (std::find(names.begin(), names.end(), *v) == names.end()) {
+      std::vector<std::string_view> views(names.begin(), names.end());
+      std::string list;
+      for (auto n : views) list += (list.empty() ? "" : ", ") + std::string(n);
+      std::string message = "--camera must be one of " + list + ", got '" + *v + "'";
+      if (const auto near = NearestWord(*v, views)) message += " (did you mean '" + *near + "'?)";
+      throw UsageError(message);
+    }
+    spec->camera.preset = *v;
+    // A preset on the command line replaces an explicit camera of the scene.
+    spec->camera.eye.reset();
+    spec->camera.target.reset();
+  }
+  if (a.Has("--no-grid")) spec->view.grid = false;
+  if (a.Has("--no-time")) spec->overlay.time = false;
+  if (a.Has("--no-aa")) spec->output.antialias = false;
+}
+
+std::string Scene(const Arguments& a, const std::string& command) {
+  if (a.positional.empty()) throw UsageError("'" + command + "' needs a scene file: crashreel " + command + " SCENE.yaml ...");
+  if (a.positional.size() > 1) throw UsageError("unexpected argument '" + a.positional[1] + "'");
+  return a.positional[0];
+}
+
+std::string RequiredOutput(const Arguments& a, const std::string& command) {
+  const auto* o = a.Value("--output");
+  if (!o || o->empty()) throw UsageError("'" + command + "' needs an output: -o FILE");
+  return *o;
+}
+
+std::string FormatTime(double t) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3f", t);
+  return buffer;
+}
+
+// Renders chosen instants of a loaded scene; one GL context for all of them.
+class FrameRenderer {
+ public:
+  explicit FrameRenderer(const LoadedScene& scene)
+      : scene_(scene),
+        renderer_({scene.spec.output.width, scene.spec.output.height, scene.spec.output.antialias}),
+        camera_(scene.Camera()),
+        style_(scene.style()) {
+    for (const Mesh& mesh : scene.meshes) renderer_.AddMesh(mesh);
+  }
+  void Draw(double t, Image* out) {
+    renderer_.Draw(render::BuildDrawList(scene_.model, t, scene_.frame(), camera_, style_), out);
+  }
+
+ private:
+  const LoadedScene& scene_;
+  render::Renderer renderer_;
+  render::Camera camera_;
+  render::Style style_;
+};
+
+void CheckPngName(const std::filesystem::path& out) {
+  if (out.extension() != ".png")
+    throw UsageError(out.string() + ": a still is a PNG; name it *.png");
+}
+
+int Still(const Arguments& a, std::ostream& out) {
+  LoadedScene scene = LoadSceneFiles(Scene(a, "still"));
+  ApplyOverrides(a, &scene.spec);
+  const std::filesystem::path output = RequiredOutput(a, "still");
+  CheckPngName(output);
+  RequireOutputFolder(output);
+  const Timeline timeline = scene.timeline();
+  double t = 0;
+  if (a.Value("--time") && a.Value("--frame"))
+    throw UsageError("give --time or --frame, not both");
+  if (const auto* v = a.Value("--time")) {
+    t = ParseSeconds("--time", *v);
+    // Half a nanosecond of slack absorbs decimal input of an end time.
+    if (t < scene.range.start - 5e-10 || t > scene.range.end + 5e-10)
+      throw UsageError("--time " + *v + " is outside the run (" + FormatTime(scene.range.start) +
+                       " .. " + FormatTime(scene.range.end) + " s)");
+    t = std::clamp(t, scene.range.start, scene.range.end);
+  } else if (const auto* f = a.Value("--frame")) {
+    const std::int64_t n = timeline.FrameCount();
+    const auto k = ParseDouble(*f);
+    if (!k || *k != std::floor(*k) || *k < 0 || *k >= static_cast<double>(n))
+      throw UsageError("--frame " + *f + " is not a frame of the movie (0 .. " +
+                       std::to_string(n - 1) + " at " + std::to_string(scene.spec.output.fps) +
+                       " fps, slowdown " + FormatTime(scene.spec.output.slowdown) + ")");
+    t = timeline.TimeOf(static_cast<std::int64_t>(*k));
+  } else {
+    throw UsageError("'still' needs --time T (seconds) or --frame N");
+  }
+  FrameRenderer renderer(scene);
+  Image image;
+  renderer.Draw(t, &image);
+  WritePng(output, image);
+  out << output.string() << "  t = " << FormatTime(t) << " s\n";
+  return 0;
+}
+
+void RenderMovie(const LoadedScene& scene, const Timeline& timeline, const std::string& output,
+                 std::ostream& out, bool progress) {
+  VideoSettings settings;
+  settings.width = scene.spec.output.width;
+  settings.height = scene.spec.output.height;
+  settings.fps = scene.spec.output.fps;
+  settings.crf = scene.spec.output.crf;
+  settings.preset = scene.spec.output.preset;
+  auto sink = OpenFrameSink(output, settings);
+  FrameRenderer renderer(scene);
+  const std::int64_t n = timeline.FrameCount();
+  const auto started = std::chrono::steady_clock::now();
+  for (std::int64_t k = 0; k < n; ++k) {
+    Image image;
+    renderer.Draw(timeline.TimeOf(k), &image);
+    sink->Write(std::move(image));
+    if (progress && (k % 10 == 0 || k + 1 == n))
+      std::fprintf(stderr, "\rcrashreel: frame %lld/%lld", static_cast<long long>(k + 1),
+                   static_cast<long long>(n));
+  }
+  sink->Finish();
+  if (progress) std::fprintf(stderr, "\n");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  char line[160];
+  std::snprintf(line, sizeof line, "  %lld frames, t = %s .. %s s, %.1f fps rendered\n",
+                static_cast<long long>(n), FormatTime(timeline.start).c_str(),
+                FormatTime(timeline.TimeOf(n - 1)).c_str(), static_cast<double>(n) / seconds);
+  out << output << line;
+}
+
+int Render(const Arguments& a, std::ostream& out) {
+  LoadedScene scene = LoadSceneFiles(Scene(a, "render"));
+  ApplyOverrides(a, &scene.spec);
+  const std::string output = RequiredOutput(a, "render");
+  Timeline timeline = scene.timeline();
+  auto window = [&](const char* flag, double* bound) {
+    if (const auto* v = a.Value(flag)) {
+      const double t = ParseSeconds(flag, *v);
+      if (t < scene.range.start - 5e-10 || t > scene.range.end + 5e-10)
+        throw UsageError(std::string(flag) + " " + *v + " is outside the run (" +
+                         FormatTime(scene.range.start) + " .. " + FormatTime(scene.range.end) + " s)");
+      *bound = std::clamp(t, scene.range.start, scene.range.end);
+    }
+  };
+  window("--from", &timeline.start);
+  window("--to", &timeline.end);
+  if (timeline.end < timeline.start) throw UsageError("--to is before --from");
+  RenderMovie(scene, timeline, output, out, ::isatty(2) != 0);
+  return 0;
+}
+
+void PrintBox(std::ostream& out, const Eigen::AlignedBox3d& b) {
+  char line[200];
+  std::snprintf(line, sizeof line, "x %.3f .. %.3f, y %.3f .. %.3f, z %.3f .. %.3f m", b.min().x(),
+                b.max().x(), b.min().y(), b.max().y(), b.min().z(), b.max().z());
+  out << line;
+}
+
+int Info(const Arguments& a, std::ostream& out) {
+  LoadedScene scene = LoadSceneFiles(Scene(a, "info"));
+  ApplyOverrides(a, &scene.spec);
+  const SceneSpec& s = scene.spec;
+  out << "scene     " << s.file.string() << " (units " << s.units << ")\n";
+  out << "poses     " << s.poses.string() << ": " << scene.model.poses.segments.size()
+      << " segments, " << scene.model.poses.SampleCount() << " samples, run t = "
+      << FormatTime(scene.range.start) << " .. " << FormatTime(scene.range.end) << " s\n";
+  if (scene.model.sled)
+    out << "sled      " << s.sled->string() << ": " << scene.model.sled->times.size()
+        << " samples, t = " << FormatTime(scene.model.sled->Range().start) << " .. "
+        << FormatTime(scene.model.sled->Range().end) << " s\n";
+  else
+    out << "sled      none (the sled frame stands still)\n";
+  out << "occupant  " << s.occupant.file.string() << ": " << s.occupant.segments.size()
+      << " segments\n";
+  std::size_t triangles = 0;
+  for (const GeometryInfo& g : scene.geometry) {
+    char line[400];
+    const Eigen::Vector3d size = g.bounds.isEmpty() ? Eigen::Vector3d::Zero() : g.bounds.sizes();
+    std::snprintf(line, sizeof line,
+                  "  %-14s %-4s %7zu triangles %6zu polygons %5zu lines  %.3f x %.3f x %.3f m  %s\n",
+                  g.body.c_str(), g.format.c_str(), g.triangles, g.polygons, g.lines, size.x(),
+                  size.y(), size.z(), g.file.filename().c_str());
+    out << line;
+    triangles += g.triangles;
+  }
+  out << "objects   " << s.objects.size() << "\n";
+  for (const ObjectSpec& o : s.objects)
+    out << "  " << o.name << " (" << (o.attach == Attach::kGround ? "ground" : "sled") << ") "
+        << o.geometry.filename().string() << "\n";
+  out << "geometry  " << scene.meshes.size() << " meshes, " << triangles << " triangles\n";
+  static const char* kModes[] = {"shaded", "wireframe", "hidden-line"};
+  out << "view      " << kModes[static_cast<int>(s.view.mode)] << ", "
+      << (s.view.ref == RefFrame::kGround ? "ground" : "sled") << " frame\n";
+  out << "camera    "
+      << (s.camera.Explicit() ? std::string("explicit") : "preset " + s.camera.preset) << ", "
+      << (s.camera.perspective ? "perspective" : "orthographic") << "\n";
+  const Timeline t = scene.timeline();
+  char line[200];
+  std::snprintf(line, sizeof line, "output    %dx%d, %d fps, slowdown %g: %lld frames, %.2f s of video\n",
+                s.output.width, s.output.height, s.output.fps, s.output.slowdown,
+                static_cast<long long>(t.FrameCount()),
+                static_cast<double>(t.FrameCount()) / s.output.fps);
+  out << line;
+  out << "extent    ";
+  PrintBox(out, scene.Bounds());
+  out << " (whole run, " << (s.view.ref == RefFrame::kGround ? "ground" : "sled") << " frame)\n";
+  out << "warnings  " << (scene.warnings.empty() ? "none" : std::to_string(scene.warnings.size()))
+      << "\n";
+  for (const auto& w : scene.warnings) out << "  " << w << "\n";
+  return 0;
+}
+
+std::filesystem::path AssetDir() {
+  if (const char* env = std::getenv("CRASHREEL_ASSETS"); env && *env) return env;
+  return CRASHREEL_ASSET_DIR;
+}
+
+int Demo(const Arguments& a, std::ostream& out) {
+  if (!a.positional.empty()) throw UsageError("unexpected argument '" + a.positional[0] + "'");
+  const std::filesystem::path dir = a.Value("--output") ? *a.Value("--output") : "crashreel-demo";
+  const auto scene_file = AssetDir() / "runs" / "provisional" / "scene.yaml";
+  LoadedScene scene = LoadSceneFiles(scene_file);
+  std::error_code ec;
+  std::filesystem::create_directories(dir / "stills", ec);
+  if (ec) throw Error(dir.string(), 0, "cannot create the demo folder: " + ec.message());
+  out << "crashreel demo: " << scene_file.string() << "\n";
+  for (const auto& w : scene.warnings) out << "warning: " << w << "\n";
+  RenderMovie(scene, scene.timeline(), (dir / "movie.mp4").string(), out, ::isatty(2) != 0);
+  FrameRenderer renderer(scene);
+  const double t0 = scene.range.start, t1 = scene.range.end;
+  for (double f : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+    const double t = t0 + f * (t1 - t0);
+    Image image;
+    renderer.Draw(t, &image);
+    const auto path = dir / "stills" / ("t" + FormatTime(t) + "s.png");
+    WritePng(path, image);
+    out << path.string() << "  t = " << FormatTime(t) << " s\n";
+  }
+  return 0;
+}
+
+}  // namespace
 
 int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  (void)args;
-  (void)out;
-  err << "crashreel: not implemented yet\n";
-  return 2;
+  try {
+    if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+      (args.empty() ? err : out) << kUsage;
+      return args.empty() ? 1 : 0;
+    }
+    if (args[0] == "--version") {
+      out << "crashreel " << CRASHREEL_VERSION << "\n";
+      return 0;
+    }
+    const std::string& command = args[0];
+    std::vector<Flag> flags = kOverrideFlags;
+    if (command == "still") {
+      flags.insert(flags.end(), {{"--output", true}, {"--time", true}, {"--frame", true}});
+      return Still(Parse(command, args, flags), out);
+    }
+    if (command == "render") {
+      flags.insert(flags.end(), {{"--output", true}, {"--from", true}, {"--to", true}});
+      return Render(Parse(command, args, flags), out);
+    }
+    if (command == "info") return Info(Parse(command, args, flags), out);
+    if (command == "demo") return Demo(Parse(command, args, {{"--output", true}}), out);
+    std::vector<std::string_view> commands = {"demo", "render", "still", "info"};
+    std::string message = "unknown command '" + command + "'";
+    if (const auto near = NearestWord(command, commands)) message += " (did you mean '" + *near + "'?)";
+    throw UsageError(message + "; see crashreel --help");
+  } catch (const Error& e) {
+    err << "crashreel: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    err << "crashreel: internal error: " << e.what() << "\n";
+    return 2;
+  }
 }
 
 }  // namespace crashreel::cli

@@ -1,1 +1,18 @@
-int main() { return 0; }
+// crashreel: thin main; everything else lives in the tested cli library.
+#include <malloc.h>
+
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "tools/crashreel/cli.hpp"
+
+int main(int argc, char** argv) {
+  // llvmpipe allocates and frees large buffers every frame; glibc would hand them back to the
+  // kernel and fault them in again (measured 21 -> 83 fps at 720p, rendering-notes.md).
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 64 << 20);
+  std::ios::sync_with_stdio(false);
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  return crashreel::cli::Run(args, std::cout, std::cerr);
+}

@@ -1,0 +1,170 @@
+#include "tools/crashreel/scene_setup.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+
+#include "io/geometry.hpp"
+#include "io/pose_csv.hpp"
+#include "render/framing.hpp"
+#include "sim/kinematics/error.hpp"
+
+namespace crashreel::cli {
+namespace {
+
+std::string Seconds(double t) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.4g s", t);
+  return buffer;
+}
+
+}  // namespace
+
+std::int64_t Timeline::FrameCount() const {
+  // The small epsilon keeps an end time that is an exact frame time from being lost to
+  // rounding (0.2 s at 300 frames per simulated second is frame 60, not 59.999...).
+  return static_cast<std::int64_t>(std::floor((end - start) * frames_per_second_of_sim + 1e-9)) + 1;
+}
+
+render::Frame LoadedScene::frame() const {
+  return spec.view.ref == RefFrame::kGround ? render::Frame::kGround : render::Frame::kSled;
+}
+
+render::Style LoadedScene::style() const {
+  render::Style s;
+  s.background = spec.view.background;
+  switch (spec.view.mode) {
+    case ViewMode::kShaded:
+      s.mode = render::Mode::kShaded;
+      break;
+    case ViewMode::kWireframe:
+      s.mode = render::Mode::kWireframe;
+      break;
+    case ViewMode::kHiddenLine:
+      s.mode = render::Mode::kHiddenLine;
+      break;
+  }
+  return s;
+}
+
+Timeline LoadedScene::timeline() const {
+  return {range.start, range.end, spec.output.fps * spec.output.slowdown};
+}
+
+Eigen::AlignedBox3d LoadedScene::Bounds() const {
+  return render::AnimationBounds(model, meshes, range, frame());
+}
+
+render::Camera LoadedScene::Camera() const {
+  const CameraSpec& c = spec.camera;
+  const double aspect = static_cast<double>(spec.output.width) / spec.output.height;
+  const Eigen::AlignedBox3d bounds = Bounds();
+  if (c.Explicit()) {
+    render::Camera camera;
+    camera.eye = *c.eye;
+    camera.target = *c.target;
+    camera.up = c.up.value_or(Eigen::Vector3d(0, 0, -1));
+    camera.projection =
+        c.perspective ? render::Projection::kPerspective : render::Projection::kOrthographic;
+    camera.fov_deg = c.fov_deg;
+    if (c.ortho_height) {
+      camera.ortho_height = *c.ortho_height;
+    } else if (!c.perspective) {
+      // No height given: the fitted height for this direction, eye and target kept.
+      render::Camera fitted = camera;
+      render::FitToBounds(&fitted, bounds, aspect);
+      camera.ortho_height = fitted.ortho_height;
+    }
+    render::FitClipPlanes(&camera, bounds);
+    return camera;
+  }
+  render::ViewRequest request;
+  request.preset = c.preset;
+  request.azimuth_deg = c.azimuth_deg;
+  request.elevation_deg = c.elevation_deg;
+  request.zoom = c.zoom;
+  request.pan = c.pan;
+  request.perspective = c.perspective;
+  request.fov_deg = c.fov_deg;
+  return render::FramedCamera(request, bounds, aspect);
+}
+
+LoadedScene LoadSceneFiles(const std::filesystem::path& scene_path) {
+  LoadedScene scene;
+  scene.spec = LoadScene(scene_path);
+  const SceneSpec& spec = scene.spec;
+  render::Model& model = scene.model;
+  model.poses = ReadPoseCsv(spec.poses);
+  if (spec.sled) model.sled = ReadSledCsv(*spec.sled);
+
+  // Every model segment needs poses; poses of segments the model lacks are only a warning.
+  std::set<std::string> modelled;
+  for (const SegmentSpec& seg : spec.occupant.segments) {
+    modelled.insert(seg.name);
+    if (!model.poses.Find(seg.name))
+      throw Error(spec.occupant.file.string(), seg.line,
+                  "segment '" + seg.name + "' has no poses in " + spec.poses.string());
+  }
+  for (const auto& name : model.poses.order)
+    if (!modelled.count(name))
+      scene.warnings.push_back(spec.poses.string() + ": segment '" + name +
+                               "' has poses but no geometry in " + spec.occupant.file.string() +
+                               " (not drawn)");
+
+  // The run is where every drawn segment has data.
+  scene.range = {-1e300, 1e300};
+  for (const SegmentSpec& seg : spec.occupant.segments) {
+    const TimeRange r = model.poses.Find(seg.name)->Range();
+    scene.range.start = std::max(scene.range.start, r.start);
+    scene.range.end = std::min(scene.range.end, r.end);
+  }
+  if (scene.range.start > scene.range.end)
+    throw Error(spec.poses.string(), 0, "the segments' time ranges do not overlap");
+  for (const SegmentSpec& seg : spec.occupant.segments) {
+    const TimeRange r = model.poses.Find(seg.name)->Range();
+    if (r.start != scene.range.start || r.end != scene.range.end)
+      scene.warnings.push_back(spec.poses.string() + ": segment '" + seg.name + "' covers " +
+                               Seconds(r.start) + " .. " + Seconds(r.end) +
+                               "; the run is cut to the common " + Seconds(scene.range.start) +
+                               " .. " + Seconds(scene.range.end));
+  }
+  if (model.sled) {
+    const TimeRange r = model.sled->Range();
+    if (r.start > scene.range.start || r.end < scene.range.end)
+      scene.warnings.push_back(spec.sled->string() + ": the sled track covers " + Seconds(r.start) +
+                               " .. " + Seconds(r.end) + ", less than the run; its end poses are held");
+  }
+
+  // Geometry: one mesh per distinct (file, unit) pair, shared by the bodies that use it.
+  std::map<std::pair<std::string, double>, std::size_t> mesh_of;
+  auto load = [&](const std::string& body, const std::filesystem::path& file, double unit) {
+    const auto key = std::make_pair(file.string(), unit);
+    if (const auto it = mesh_of.find(key); it != mesh_of.end()) return it->second;
+    LoadedGeometry g = LoadGeometry(file, unit);
+    for (auto& w : g.warnings) scene.warnings.push_back(std::move(w));
+    GeometryInfo info{body, file, g.format, g.mesh.triangles.size(), g.polygons, g.lines,
+                      g.mesh.positions.size(), g.mesh.Bounds()};
+    scene.geometry.push_back(info);
+    scene.meshes.push_back(std::move(g.mesh));
+    mesh_of[key] = scene.meshes.size() - 1;
+    return scene.meshes.size() - 1;
+  };
+  for (const SegmentSpec& seg : spec.occupant.segments) {
+    model.bodies.push_back({seg.name, load(seg.name, seg.geometry, seg.metres_per_unit),
+                            render::Anchor::kSegment, seg.name, seg.offset, seg.color});
+  }
+  for (const ObjectSpec& object : spec.objects) {
+    model.bodies.push_back({object.name, load(object.name, object.geometry, object.metres_per_unit),
+                            object.attach == Attach::kGround ? render::Anchor::kGround
+                                                             : render::Anchor::kSled,
+                            "", object.placement, object.color});
+  }
+  if (spec.view.ref == RefFrame::kGround && !model.sled)
+    scene.warnings.push_back(spec.file.string() +
+                             ": view.ref is ground but the scene has no sled track; the sled "
+                             "frame stands still in the ground frame");
+  return scene;
+}
+
+}  // namespace crashreel::cli

@@ -1,0 +1,53 @@
+#pragma once
+/// @file
+/// From a scene file to what the renderer needs: tracks and geometry loaded and checked against
+/// each other, the render model, the timeline of frames and the fitted camera. This is where
+/// the peers io and render meet.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "io/scene.hpp"
+#include "render/scene.hpp"
+
+namespace crashreel::cli {
+
+/// Frame k shows t0 + k / (fps * slowdown); a movie has floor((t_end - t0) fps slowdown) + 1.
+struct Timeline {
+  double start = 0;
+  double end = 0;
+  double frames_per_second_of_sim = 30;  ///< fps * slowdown
+  std::int64_t FrameCount() const;
+  double TimeOf(std::int64_t frame) const { return start + static_cast<double>(frame) / frames_per_second_of_sim; }
+};
+
+struct GeometryInfo {
+  std::string body;
+  std::filesystem::path file;
+  std::string format;
+  std::size_t triangles = 0, polygons = 0, lines = 0, vertices = 0;
+  Eigen::AlignedBox3d bounds;  ///< in its own frame, metres
+};
+
+struct LoadedScene {
+  SceneSpec spec;
+  render::Model model;
+  std::vector<Mesh> meshes;
+  std::vector<GeometryInfo> geometry;
+  std::vector<std::string> warnings;
+  TimeRange range;  ///< the run: times every occupant segment has poses for
+
+  render::Frame frame() const;
+  render::Style style() const;
+  Timeline timeline() const;
+  /// Bounds over the whole run in the camera's frame.
+  Eigen::AlignedBox3d Bounds() const;
+  /// The camera, framed once for the whole animation.
+  render::Camera Camera() const;
+};
+
+/// Loads a scene and everything it refers to. Throws crashreel::Error naming the file and line.
+LoadedScene LoadSceneFiles(const std::filesystem::path& scene_path);
+
+}  // namespace crashreel::cli
