@@ -171,8 +171,8 @@ void Generate(const std::filesystem::path& dir) {
     seat.Append(beam);
   }
   WriteText((dir / "seats/seat.obj").string(), ObjText(seat, "passenger seat, sled frame, inches"));
-  PolyMesh floor = Box({40, 30, 0.25});
-  floor.Transform(At({20, 0, 0.25}));
+  PolyMesh floor = Box({24, 15, 0.25});
+  floor.Transform(At({14, 0, 0.25}));
   WriteText((dir / "seats/floor.obj").string(), ObjText(floor, "sled floor, top at z = 0, inches"));
 
   // The provisional run: a scripted jack-knife over the lap belt on an ideal FAR 25.562 Test 2

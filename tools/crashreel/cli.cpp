@@ -344,9 +344,10 @@ int Info(const Arguments& a, std::ostream& out) {
   std::size_t triangles = 0;
   for (const GeometryInfo& g : scene.geometry) {
     char line[400];
-    const Eigen::Vector3d size = g.bounds.isEmpty() ? Eigen::Vector3d::Zero() : g.bounds.sizes();
+    const Eigen::Vector3d size =
+        g.bounds.isEmpty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(g.bounds.sizes());
     std::snprintf(line, sizeof line,
-                  "  %-14s %-4s %7zu triangles %6zu polygons %5zu lines  %.3f x %.3f x %.3f m  %s\n",
+                  "  %-16s %-4s %7zu triangles %6zu polygons %5zu lines  %.3f x %.3f x %.3f m  %s\n",
                   g.body.c_str(), g.format.c_str(), g.triangles, g.polygons, g.lines, size.x(),
                   size.y(), size.z(), g.file.filename().c_str());
     out << line;
