@@ -15,12 +15,12 @@ bool PresetAngles(std::string_view preset, double* azimuth, double* elevation) {
     double azimuth, elevation;
   };
   static constexpr Entry kPresets[] = {
-      {"side", -90, 0},    // from the occupant's left (-y)
-      {"right", 90, 0},    // from the occupant's right (+y)
-      {"front", 0, 0},     // facing the occupant (+x)
-      {"rear", 180, 0},    // from behind (-x)
-      {"top", 180, 90},    // from above, forward (+x) up the image
-      {"iso", -45, 30},    // front-left, above
+      {"side", -90, 0},  // from the occupant's left (-y)
+      {"right", 90, 0},  // from the occupant's right (+y)
+      {"front", 0, 0},   // facing the occupant (+x)
+      {"rear", 180, 0},  // from behind (-x)
+      {"top", 180, 90},  // from above, forward (+x) up the image
+      {"iso", -45, 30},  // front-left, above
   };
   for (const Entry& e : kPresets) {
     if (e.name == preset) {
@@ -40,8 +40,8 @@ Camera FramedCamera(const ViewRequest& request, const Eigen::AlignedBox3d& bound
   // Exactly overhead leaves the image up undefined; stop just short of it.
   elevation = std::clamp(elevation + request.elevation_deg, -89.999, 89.999) * kDegToRad;
   const Eigen::Vector3d horizontal(std::cos(azimuth), std::sin(azimuth), 0);
-  const Eigen::Vector3d to_eye = std::cos(elevation) * horizontal +
-                                 std::sin(elevation) * Eigen::Vector3d(0, 0, -1);
+  const Eigen::Vector3d to_eye =
+      std::cos(elevation) * horizontal + std::sin(elevation) * Eigen::Vector3d(0, 0, -1);
 
   Camera c;
   c.projection = request.perspective ? Projection::kPerspective : Projection::kOrthographic;

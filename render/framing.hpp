@@ -12,9 +12,9 @@ namespace crashreel::render {
 /// What a preset camera is asked for (the scene's camera keys, in render's terms).
 struct ViewRequest {
   std::string_view preset = "side";
-  double azimuth_deg = 0;    ///< added to the preset's, about the vertical (-z)
-  double elevation_deg = 0;  ///< added to the preset's, positive looks from above
-  double zoom = 1;           ///< 1 fits the bounds; 2 shows half the height
+  double azimuth_deg = 0;     ///< added to the preset's, about the vertical (-z)
+  double elevation_deg = 0;   ///< added to the preset's, positive looks from above
+  double zoom = 1;            ///< 1 fits the bounds; 2 shows half the height
   Eigen::Vector2d pan{0, 0};  ///< target shift in fractions of the view height (right, up)
   bool perspective = false;
   double fov_deg = 30;

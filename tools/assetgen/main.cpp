@@ -29,11 +29,11 @@ Pose At(const Vector3d& p) { return {p, Eigen::Quaterniond::Identity()}; }
 
 struct Segment {
   std::string name;
-  std::string parent;      // empty for the root (lower torso)
+  std::string parent;  // empty for the root (lower torso)
   Vector3d joint_in_parent = Vector3d::Zero();
   Vector3d joint_in_child = Vector3d::Zero();
   std::string color;
-  PolyMesh mesh;           // in the segment frame (origin at the mass centre), inches
+  PolyMesh mesh;  // in the segment frame (origin at the mass centre), inches
 };
 
 PolyMesh EllipsoidAt(const Vector3d& semi, const Vector3d& centre, double pitch_deg, int slices,
@@ -61,15 +61,27 @@ std::vector<Segment> Occupant() {
   std::vector<Segment> s;
   {
     PolyMesh lt = EllipsoidAt({4.718, 6.942, 4.322}, {-0.472, 0, 0.885}, 0, 32, 16);
-    lt.Append(EllipsoidAt({4.389, 6.092, 3.341}, Vector3d(0.94, 0, -4.49) + Vector3d(-1.463, 0, 0.105),
-                          0, 32, 16));
+    lt.Append(EllipsoidAt({4.389, 6.092, 3.341},
+                          Vector3d(0.94, 0, -4.49) + Vector3d(-1.463, 0, 0.105), 0, 32, 16));
     s.push_back({"lower_torso", "", {}, {}, "#3a6ea5", lt});
   }
-  s.push_back({"upper_torso", "lower_torso", {-0.82, 0, -5.32}, {-0.32, 0, 6.99}, "#4f86c6",
+  s.push_back({"upper_torso",
+               "lower_torso",
+               {-0.82, 0, -5.32},
+               {-0.32, 0, 6.99},
+               "#4f86c6",
                EllipsoidAt({4.826, 6.451, 7.122}, {0, 0, -0.136}, 14.4, 32, 16)});
-  s.push_back({"neck", "upper_torso", {-0.27, 0, -7.26}, {-0.93, 0, 1.46}, "#e0b080",
+  s.push_back({"neck",
+               "upper_torso",
+               {-0.27, 0, -7.26},
+               {-0.93, 0, 1.46},
+               "#e0b080",
                EllipsoidAt({2.402, 2.402, 4.384}, {-0.480, 0, 1.179}, 0, 20, 10)});
-  s.push_back({"head", "neck", {1.01, 0, -2.51}, {-0.83, 0, 1.93}, "#f0c090",
+  s.push_back({"head",
+               "neck",
+               {1.01, 0, -2.51},
+               {-0.83, 0, 1.93},
+               "#f0c090",
                EllipsoidAt({3.912, 3.071, 5.683}, {-2.224, 0, -0.346}, 36, 32, 16)});
   for (int side = 0; side < 2; ++side) {
     const bool right = side == 0;
@@ -82,7 +94,8 @@ std::vector<Segment> Occupant() {
     foot.Transform(At({0.39, -0.76, 9.78}) * Pitch(90) * At(-Vector3d(1.37, -0.33, -2.76)));
     leg.Append(foot);
     s.push_back({prefix + "thigh", "lower_torso", m({-0.51, 2.14, 1.52}), m({-0.32, -1.96, -7.55}),
-                 "#5a8f4e", mesh(EllipsoidAt({3.372, 3.372, 11.729}, {0, -0.327, 0.498}, 0, 24, 12))});
+                 "#5a8f4e",
+                 mesh(EllipsoidAt({3.372, 3.372, 11.729}, {0, -0.327, 0.498}, 0, 24, 12))});
     s.push_back({prefix + "lower_leg", prefix + "thigh", m({-0.23, 0.38, 9.80}),
                  m({0.67, -0.58, -6.91}), "#6fa862", mesh(leg)});
     s.push_back({prefix + "upper_arm", "upper_torso", m({-0.96, 6.57, -4.35}),
@@ -108,7 +121,8 @@ std::map<std::string, Pose> Kinematics(const std::vector<Segment>& segments, con
       continue;
     }
     const double angle = joint.count(seg.name) ? joint.at(seg.name) : 0.0;
-    x[seg.name] = x.at(seg.parent) * At(seg.joint_in_parent) * Pitch(angle) * At(-seg.joint_in_child);
+    x[seg.name] =
+        x.at(seg.parent) * At(seg.joint_in_parent) * Pitch(angle) * At(-seg.joint_in_child);
   }
   return x;
 }
@@ -120,15 +134,16 @@ double Smooth(double t, double t0, double t1) {
 
 std::string Fixed(double v, int digits) {
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.*f", digits, std::abs(v) < 0.5 * std::pow(10, -digits) ? 0.0 : v);
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits,
+                std::abs(v) < 0.5 * std::pow(10, -digits) ? 0.0 : v);
   return buffer;
 }
 
 std::string PoseRow(double t, const std::string& name, const Pose& x) {
   const BryantAngles a = MatrixToBryant(x.q.toRotationMatrix());
   return Fixed(t, 3) + "," + name + "," + Fixed(x.p.x(), 4) + "," + Fixed(x.p.y(), 4) + "," +
-         Fixed(x.p.z(), 4) + "," + Fixed(a.phi1 / kDegToRad, 3) + "," + Fixed(a.phi2 / kDegToRad, 3) +
-         "," + Fixed(a.phi3 / kDegToRad, 3) + "\n";
+         Fixed(x.p.z(), 4) + "," + Fixed(a.phi1 / kDegToRad, 3) + "," +
+         Fixed(a.phi2 / kDegToRad, 3) + "," + Fixed(a.phi3 / kDegToRad, 3) + "\n";
 }
 
 void Generate(const std::filesystem::path& dir) {
@@ -141,10 +156,14 @@ void Generate(const std::filesystem::path& dir) {
   std::size_t triangles = 0;
   for (const Segment& seg : occupant) {
     WriteText((dir / male / "obj" / (seg.name + ".obj")).string(),
-              ObjText(seg.mesh, seg.name + ", segment frame: origin at the mass centre, SAE axes, inches"));
-    WriteText((dir / male / "dxf" / (seg.name + ".dxf")).string(), DxfPolyfaceText(seg.mesh, seg.name));
-    yaml_obj += "  " + seg.name + ": { geometry: obj/" + seg.name + ".obj, color: \"" + seg.color + "\" }\n";
-    yaml_dxf += "  " + seg.name + ": { geometry: dxf/" + seg.name + ".dxf, color: \"" + seg.color + "\" }\n";
+              ObjText(seg.mesh,
+                      seg.name + ", segment frame: origin at the mass centre, SAE axes, inches"));
+    WriteText((dir / male / "dxf" / (seg.name + ".dxf")).string(),
+              DxfPolyfaceText(seg.mesh, seg.name));
+    yaml_obj += "  " + seg.name + ": { geometry: obj/" + seg.name + ".obj, color: \"" + seg.color +
+                "\" }\n";
+    yaml_dxf += "  " + seg.name + ": { geometry: dxf/" + seg.name + ".dxf, color: \"" + seg.color +
+                "\" }\n";
     triangles += seg.mesh.TriangleCount();
   }
   WriteText((dir / male / "occupant.yaml").string(), yaml_obj);
@@ -199,13 +218,16 @@ void Generate(const std::filesystem::path& dir) {
                    {"left_upper_arm", 20 + 60 * flex},
                    {"right_forearm", 55 - 20 * flex},
                    {"left_forearm", 55 - 20 * flex}};
-      const Pose root = Pose::FromBryant({6 + slide, 0, -21.6 + 0.4 * flex}, {0, (12 - 8 * flex) * kDegToRad, 0});
+      const Pose root =
+          Pose::FromBryant({6 + slide, 0, -21.6 + 0.4 * flex}, {0, (12 - 8 * flex) * kDegToRad, 0});
       const auto x = Kinematics(occupant, root, p);
       for (const Segment& seg : occupant) poses += PoseRow(t, seg.name, x.at(seg.name));
       sled += PoseRow(t, "sled", At({x_sled, 0, 0}));
     }
     // Sled deceleration (ideal triangle), integrated exactly enough at 1 ms for a picture.
-    const double a = t < rise ? peak * t / rise : t < duration ? peak * (duration - t) / (duration - rise) : 0;
+    const double a = t < rise       ? peak * t / rise
+                     : t < duration ? peak * (duration - t) / (duration - rise)
+                                    : 0;
     x_sled += v_sled * dt - 0.5 * a * dt * dt;
     v_sled = std::max(0.0, v_sled - a * dt);
   }

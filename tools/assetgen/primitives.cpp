@@ -39,15 +39,16 @@ namespace {
 
 // A surface of revolution about z: rings of points from the -z pole to the +z pole (a ring of
 // radius 0 is a pole and becomes one vertex), joined by quads, with triangle fans at poles.
-PolyMesh Revolve(const std::vector<std::pair<double, double>>& profile /* (z, scale) */,
-                 double rx, double ry, int slices) {
+PolyMesh Revolve(const std::vector<std::pair<double, double>>& profile /* (z, scale) */, double rx,
+                 double ry, int slices) {
   PolyMesh m;
   std::vector<std::vector<std::uint32_t>> rings;
   for (const auto& [z, s] : profile) {
     std::vector<std::uint32_t> ring;
     if (s == 0) {
       m.vertices.emplace_back(0, 0, z);
-      ring.assign(static_cast<std::size_t>(slices), static_cast<std::uint32_t>(m.vertices.size() - 1));
+      ring.assign(static_cast<std::size_t>(slices),
+                  static_cast<std::uint32_t>(m.vertices.size() - 1));
     } else {
       for (int i = 0; i < slices; ++i) {
         const double phi = 2 * kPi * i / slices;

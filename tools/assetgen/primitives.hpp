@@ -4,10 +4,9 @@
 /// seed's pipeline modelled segments before exporting DXF. Faces are quads and triangles,
 /// wound counter-clockwise seen from outside.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "sim/kinematics/pose.hpp"
 

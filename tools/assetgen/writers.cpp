@@ -97,7 +97,8 @@ std::string Dxf3dFaceText(const PolyMesh& mesh, const std::string& layer) {
     Group(&out, 0, "3DFACE");
     Group(&out, 8, layer);
     for (int k = 0; k < 4; ++k) {
-      const auto& v = mesh.vertices[f[std::min<std::size_t>(static_cast<std::size_t>(k), f.size() - 1)]];
+      const auto& v =
+          mesh.vertices[f[std::min<std::size_t>(static_cast<std::size_t>(k), f.size() - 1)]];
       Group(&out, 10 + k, Number(v.x()));
       Group(&out, 20 + k, Number(v.y()));
       Group(&out, 30 + k, Number(v.z()));

@@ -57,8 +57,8 @@ struct Arguments {
 };
 
 const std::vector<Flag> kOverrideFlags = {
-    {"--size", true},     {"--fps", true},     {"--slowdown", true}, {"--crf", true},
-    {"--preset", true},   {"--mode", true},    {"--ref", true},      {"--camera", true},
+    {"--size", true},     {"--fps", true},      {"--slowdown", true}, {"--crf", true},
+    {"--preset", true},   {"--mode", true},     {"--ref", true},      {"--camera", true},
     {"--no-grid", false}, {"--no-time", false}, {"--no-aa", false}};
 
 Arguments Parse(const std::string& command, const std::vector<std::string>& args,
@@ -80,8 +80,8 @@ Arguments Parse(const std::string& command, const std::vector<std::string>& args
       arg = arg.substr(0, eq);
       inline_value = true;
     }
-    const auto flag = std::find_if(flags.begin(), flags.end(),
-                                   [&](const Flag& f) { return f.name == arg; });
+    const auto flag =
+        std::find_if(flags.begin(), flags.end(), [&](const Flag& f) { return f.name == arg; });
     if (flag == flags.end()) {
       std::string message = "unknown option '" + arg + "' for '" + command + "'";
       if (const auto near = NearestWord(arg, names)) message += " (did you mean '" + *near + "'?)";
@@ -150,12 +150,14 @@ E ParseChoice(const std::string& flag, const std::string& text,
 void ApplyOverrides(const Arguments& a, SceneSpec* spec) {
   if (const auto* v = a.Value("--size")) {
     const auto x = v->find('x');
-    if (x == std::string::npos) throw UsageError("--size needs WxH, e.g. 1280x720, got '" + *v + "'");
+    if (x == std::string::npos)
+      throw UsageError("--size needs WxH, e.g. 1280x720, got '" + *v + "'");
     spec->output.width = ParseInt("--size", v->substr(0, x), 16, 8192);
     spec->output.height = ParseInt("--size", v->substr(x + 1), 16, 8192);
   }
   if (const auto* v = a.Value("--fps")) spec->output.fps = ParseInt("--fps", *v, 1, 240);
-  if (const auto* v = a.Value("--slowdown")) spec->output.slowdown = ParsePositive("--slowdown", *v);
+  if (const auto* v = a.Value("--slowdown"))
+    spec->output.slowdown = ParsePositive("--slowdown", *v);
   if (const auto* v = a.Value("--crf")) spec->output.crf = ParseInt("--crf", *v, 0, 51);
   if (const auto* v = a.Value("--preset")) spec->output.preset = *v;
   if (const auto* v = a.Value("--mode"))
@@ -164,8 +166,8 @@ void ApplyOverrides(const Arguments& a, SceneSpec* spec) {
                                              {"wireframe", ViewMode::kWireframe},
                                              {"hidden-line", ViewMode::kHiddenLine}});
   if (const auto* v = a.Value("--ref"))
-    spec->view.ref = ParseChoice<RefFrame>("--ref", *v,
-                                           {{"sled", RefFrame::kSled}, {"ground", RefFrame::kGround}});
+    spec->view.ref = ParseChoice<RefFrame>(
+        "--ref", *v, {{"sled", RefFrame::kSled}, {"ground", RefFrame::kGround}});
   if (const auto* v = a.Value("--camera")) {
     const auto& names = CameraPresetNames();
     if (std::find(names.begin(), names.end(), *v) == names.end()) {
@@ -187,7 +189,9 @@ void ApplyOverrides(const Arguments& a, SceneSpec* spec) {
 }
 
 std::string Scene(const Arguments& a, const std::string& command) {
-  if (a.positional.empty()) throw UsageError("'" + command + "' needs a scene file: crashreel " + command + " SCENE.yaml ...");
+  if (a.positional.empty())
+    throw UsageError("'" + command + "' needs a scene file: crashreel " + command +
+                     " SCENE.yaml ...");
   if (a.positional.size() > 1) throw UsageError("unexpected argument '" + a.positional[1] + "'");
   return a.positional[0];
 }
@@ -238,8 +242,7 @@ int Still(const Arguments& a, std::ostream& out) {
   RequireOutputFolder(output);
   const Timeline timeline = scene.timeline();
   double t = 0;
-  if (a.Value("--time") && a.Value("--frame"))
-    throw UsageError("give --time or --frame, not both");
+  if (a.Value("--time") && a.Value("--frame")) throw UsageError("give --time or --frame, not both");
   if (const auto* v = a.Value("--time")) {
     t = ParseSeconds("--time", *v);
     // Half a nanosecond of slack absorbs decimal input of an end time.
@@ -307,7 +310,8 @@ int Render(const Arguments& a, std::ostream& out) {
       const double t = ParseSeconds(flag, *v);
       if (t < scene.range.start - 5e-10 || t > scene.range.end + 5e-10)
         throw UsageError(std::string(flag) + " " + *v + " is outside the run (" +
-                         FormatTime(scene.range.start) + " .. " + FormatTime(scene.range.end) + " s)");
+                         FormatTime(scene.range.start) + " .. " + FormatTime(scene.range.end) +
+                         " s)");
       *bound = std::clamp(t, scene.range.start, scene.range.end);
     }
   };
@@ -331,8 +335,9 @@ int Info(const Arguments& a, std::ostream& out) {
   const SceneSpec& s = scene.spec;
   out << "scene     " << s.file.string() << " (units " << s.units << ")\n";
   out << "poses     " << s.poses.string() << ": " << scene.model.poses.segments.size()
-      << " segments, " << scene.model.poses.SampleCount() << " samples, run t = "
-      << FormatTime(scene.range.start) << " .. " << FormatTime(scene.range.end) << " s\n";
+      << " segments, " << scene.model.poses.SampleCount()
+      << " samples, run t = " << FormatTime(scene.range.start) << " .. "
+      << FormatTime(scene.range.end) << " s\n";
   if (scene.model.sled)
     out << "sled      " << s.sled->string() << ": " << scene.model.sled->times.size()
         << " samples, t = " << FormatTime(scene.model.sled->Range().start) << " .. "
@@ -346,10 +351,11 @@ int Info(const Arguments& a, std::ostream& out) {
     char line[400];
     const Eigen::Vector3d size =
         g.bounds.isEmpty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(g.bounds.sizes());
-    std::snprintf(line, sizeof line,
-                  "  %-16s %-4s %7zu triangles %6zu polygons %5zu lines  %.3f x %.3f x %.3f m  %s\n",
-                  g.body.c_str(), g.format.c_str(), g.triangles, g.polygons, g.lines, size.x(),
-                  size.y(), size.z(), g.file.filename().c_str());
+    std::snprintf(
+        line, sizeof line,
+        "  %-16s %-4s %7zu triangles %6zu polygons %5zu lines  %.3f x %.3f x %.3f m  %s\n",
+        g.body.c_str(), g.format.c_str(), g.triangles, g.polygons, g.lines, size.x(), size.y(),
+        size.z(), g.file.filename().c_str());
     out << line;
     triangles += g.triangles;
   }
@@ -366,10 +372,10 @@ int Info(const Arguments& a, std::ostream& out) {
       << (s.camera.perspective ? "perspective" : "orthographic") << "\n";
   const Timeline t = scene.timeline();
   char line[200];
-  std::snprintf(line, sizeof line, "output    %dx%d, %d fps, slowdown %g: %lld frames, %.2f s of video\n",
-                s.output.width, s.output.height, s.output.fps, s.output.slowdown,
-                static_cast<long long>(t.FrameCount()),
-                static_cast<double>(t.FrameCount()) / s.output.fps);
+  std::snprintf(
+      line, sizeof line, "output    %dx%d, %d fps, slowdown %g: %lld frames, %.2f s of video\n",
+      s.output.width, s.output.height, s.output.fps, s.output.slowdown,
+      static_cast<long long>(t.FrameCount()), static_cast<double>(t.FrameCount()) / s.output.fps);
   out << line;
   out << "extent    ";
   PrintBox(out, scene.Bounds());
@@ -435,7 +441,8 @@ int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     if (command == "demo") return Demo(Parse(command, args, {{"--output", true}}), out);
     std::vector<std::string_view> commands = {"demo", "render", "still", "info"};
     std::string message = "unknown command '" + command + "'";
-    if (const auto near = NearestWord(command, commands)) message += " (did you mean '" + *near + "'?)";
+    if (const auto near = NearestWord(command, commands))
+      message += " (did you mean '" + *near + "'?)";
     throw UsageError(message + "; see crashreel --help");
   } catch (const Error& e) {
     err << "crashreel: " << e.what() << "\n";

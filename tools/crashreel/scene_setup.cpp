@@ -133,7 +133,8 @@ LoadedScene LoadSceneFiles(const std::filesystem::path& scene_path) {
     const TimeRange r = model.sled->Range();
     if (r.start > scene.range.start || r.end < scene.range.end)
       scene.warnings.push_back(spec.sled->string() + ": the sled track covers " + Seconds(r.start) +
-                               " .. " + Seconds(r.end) + ", less than the run; its end poses are held");
+                               " .. " + Seconds(r.end) +
+                               ", less than the run; its end poses are held");
   }
 
   // Geometry: one mesh per distinct (file, unit) pair, shared by the bodies that use it.
@@ -143,8 +144,14 @@ LoadedScene LoadSceneFiles(const std::filesystem::path& scene_path) {
     if (const auto it = mesh_of.find(key); it != mesh_of.end()) return it->second;
     LoadedGeometry g = LoadGeometry(file, unit);
     for (auto& w : g.warnings) scene.warnings.push_back(std::move(w));
-    GeometryInfo info{body, file, g.format, g.mesh.triangles.size(), g.polygons, g.lines,
-                      g.mesh.positions.size(), g.mesh.Bounds()};
+    GeometryInfo info{body,
+                      file,
+                      g.format,
+                      g.mesh.triangles.size(),
+                      g.polygons,
+                      g.lines,
+                      g.mesh.positions.size(),
+                      g.mesh.Bounds()};
     scene.geometry.push_back(info);
     scene.meshes.push_back(std::move(g.mesh));
     mesh_of[key] = scene.meshes.size() - 1;
@@ -155,10 +162,10 @@ LoadedScene LoadSceneFiles(const std::filesystem::path& scene_path) {
                             render::Anchor::kSegment, seg.name, seg.offset, seg.color});
   }
   for (const ObjectSpec& object : spec.objects) {
-    model.bodies.push_back({object.name, load(object.name, object.geometry, object.metres_per_unit),
-                            object.attach == Attach::kGround ? render::Anchor::kGround
-                                                             : render::Anchor::kSled,
-                            "", object.placement, object.color});
+    model.bodies.push_back(
+        {object.name, load(object.name, object.geometry, object.metres_per_unit),
+         object.attach == Attach::kGround ? render::Anchor::kGround : render::Anchor::kSled, "",
+         object.placement, object.color});
   }
   if (spec.view.ref == RefFrame::kGround && !model.sled)
     scene.warnings.push_back(spec.file.string() +

@@ -19,7 +19,9 @@ struct Timeline {
   double end = 0;
   double frames_per_second_of_sim = 30;  ///< fps * slowdown
   std::int64_t FrameCount() const;
-  double TimeOf(std::int64_t frame) const { return start + static_cast<double>(frame) / frames_per_second_of_sim; }
+  double TimeOf(std::int64_t frame) const {
+    return start + static_cast<double>(frame) / frames_per_second_of_sim;
+  }
 };
 
 struct GeometryInfo {

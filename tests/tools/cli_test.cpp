@@ -1,0 +1,222 @@
+// The crashreel command line end to end: movies decoded back, stills against movie frames,
+// frame timing, and the error contract (message naming file and line, exit code 1, no output).
+#include "tools/crashreel/cli.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "io/png.hpp"
+#include "io/video.hpp"
+#include "tests/image_support.hpp"
+#include "tests/test_support.hpp"
+
+namespace crashreel::cli {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+Result Cli(std::vector<std::string> args) {
+  std::ostringstream out, err;
+  const int code = Run(args, out, err);
+  return {code, out.str(), err.str()};
+}
+
+// A one-segment run: the house solid (tests/data/geometry) turning and travelling over
+// 0..1 s, sampled every 0.1 s, on a sled that moves 1 m forward; a floor object on the sled.
+class CliScene : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = test::ScratchDir(std::string("cli_") +
+                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::string poses = "time_s,segment,x_m,y_m,z_m,phi1_deg,phi2_deg,phi3_deg\n";
+    std::string sled = poses;
+    for (int k = 0; k <= 10; ++k) {
+      const double t = 0.1 * k;
+      poses += std::to_string(t) + ",house," + std::to_string(0.2 * t) + ",0,0,0," +
+               std::to_string(40 * t) + "," + std::to_string(-20 * t) + "\n";
+      sled += std::to_string(t) + ",sled," + std::to_string(1.0 * t) + ",0,0,0,0,0\n";
+    }
+    test::WriteFile(dir_, "poses.csv", poses);
+    test::WriteFile(dir_, "sled.csv", sled);
+    const std::string data = test::SourcePath("tests/data/geometry").string();
+    test::WriteFile(dir_, "occupant.yaml",
+                    "units: m\nsegments:\n  house: { geometry: " + data +
+                        "/house_polyface.dxf, color: \"#d08030\", position: [-2, -1, -1] }\n");
+    WriteScene("");
+  }
+  void WriteScene(const std::string& extra) {
+    test::WriteFile(dir_, "scene.yaml",
+                    "poses: poses.csv\nsled: sled.csv\noccupant: occupant.yaml\nunits: m\n"
+                    "objects:\n  - { name: floor, geometry: " +
+                        test::SourcePath("tests/data/geometry/house.obj").string() +
+                        ", attach: sled, position: [-2, -1, 3], color: \"#909090\" }\n"
+                        "output: { size: [160, 96], fps: 10, slowdown: 1 }\n" +
+                        extra);
+  }
+  std::string Scene() const { return (dir_ / "scene.yaml").string(); }
+  std::string Out(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+TEST_F(CliScene, MovieHasTheSpecifiedFramesAndMatchesStills) {
+  const Result r = Cli({"render", Scene(), "-o", Out("movie.mp4")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const DecodedVideo video = DecodeVideo(Out("movie.mp4"));
+  // floor((1.0 - 0.0) * 10 fps * slowdown 1) + 1
+  ASSERT_EQ(video.frames.size(), 11u);
+  EXPECT_EQ(video.width, 160);
+  EXPECT_EQ(video.height, 96);
+  EXPECT_EQ(video.pixel_format, "yuv420p");
+  EXPECT_EQ(video.codec, "h264");
+  EXPECT_DOUBLE_EQ(video.fps, 10);
+  for (int k : {0, 3, 10}) {
+    const std::string still = Out("f" + std::to_string(k) + ".png");
+    ASSERT_EQ(Cli({"still", Scene(), "--frame", std::to_string(k), "-o", still}).code, 0);
+    const test::Comparison c = test::Compare(video.frames[k], ReadPng(still), 255);
+    EXPECT_GE(c.psnr_db, 35) << "frame " << k;
+  }
+  // And frames differ from each other: the scene moves.
+  EXPECT_LT(test::Compare(video.frames[0], video.frames[10], 255).psnr_db, 30);
+}
+
+TEST_F(CliScene, SlowdownStretchesTheTimeline) {
+  WriteScene("");
+  const Result r = Cli({"render", Scene(), "-o", Out("slow.mp4"), "--slowdown", "2.5", "--fps", "8",
+                        "--from", "0.2", "--to", "700ms"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  // floor(0.5 s * 8 * 2.5) + 1 = 11
+  EXPECT_EQ(DecodeVideo(Out("slow.mp4")).frames.size(), 11u);
+  EXPECT_THAT(r.out, HasSubstr("11 frames, t = 0.200 .. 0.700 s"));
+}
+
+TEST_F(CliScene, StillAtFrameKIsStillAtItsTime) {
+  // Frame 7 at 10 fps, slowdown 1 shows t = 0.7 s, an instant between pose samples is
+  // interpolated: 0.65 s differs from both neighbours.
+  ASSERT_EQ(Cli({"still", Scene(), "--frame", "7", "-o", Out("a.png")}).code, 0);
+  ASSERT_EQ(Cli({"still", Scene(), "--time", "0.7", "-o", Out("b.png")}).code, 0);
+  EXPECT_EQ(ReadPng(Out("a.png")).rgba, ReadPng(Out("b.png")).rgba);
+  ASSERT_EQ(Cli({"still", Scene(), "--time", "0.65", "-o", Out("c.png")}).code, 0);
+  EXPECT_NE(ReadPng(Out("c.png")).rgba, ReadPng(Out("b.png")).rgba);
+}
+
+TEST_F(CliScene, ImageSequence) {
+  fs::create_directories(dir_ / "seq");
+  const Result r = Cli({"render", Scene(), "-o", Out("seq/%03d.png"), "--to", "0.3"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (int k = 0; k <= 3; ++k)
+    EXPECT_TRUE(fs::exists(dir_ / "seq" / ("00" + std::to_string(k) + ".png")));
+  EXPECT_FALSE(fs::exists(dir_ / "seq" / "004.png"));
+}
+
+TEST_F(CliScene, InfoSummarises) {
+  const Result r = Cli({"info", Scene()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("1 segments, 11 samples, run t = 0.000 .. 1.000 s"));
+  EXPECT_THAT(r.out, HasSubstr("house"));
+  EXPECT_THAT(r.out, HasSubstr("DXF"));
+  EXPECT_THAT(r.out, HasSubstr("14 triangles"));
+  EXPECT_THAT(r.out, HasSubstr("160x96, 10 fps, slowdown 1: 11 frames"));
+  EXPECT_THAT(r.out, HasSubstr("warnings  none"));
+}
+
+struct BadRun {
+  const char* name;
+  std::vector<std::string> args;  // "SCENE" and "OUT" are replaced
+  const char* message;
+};
+
+const BadRun kBadRuns[] = {
+    {"unknown_option",
+     {"still", "SCENE", "--tme", "0.1", "-o", "OUT.png"},
+     "unknown option '--tme' for 'still' (did you mean '--time'?)"},
+    {"time_outside",
+     {"still", "SCENE", "--time", "1.5", "-o", "OUT.png"},
+     "--time 1.5 is outside the run (0.000 .. 1.000 s)"},
+    {"time_text",
+     {"still", "SCENE", "--time", "soon", "-o", "OUT.png"},
+     "--time needs a time in seconds (e.g. 0.085 or 85ms), got 'soon'"},
+    {"frame_outside",
+     {"still", "SCENE", "--frame", "11", "-o", "OUT.png"},
+     "--frame 11 is not a frame of the movie (0 .. 10"},
+    {"no_time", {"still", "SCENE", "-o", "OUT.png"}, "'still' needs --time T"},
+    {"still_not_png", {"still", "SCENE", "--time", "0", "-o", "OUT.jpg"}, "a still is a PNG"},
+    {"missing_folder",
+     {"still", "SCENE", "--time", "0", "-o", "OUT/none/x.png"},
+     "output folder '"},
+    {"movie_missing_folder", {"render", "SCENE", "-o", "OUT/none/x.mp4"}, "does not exist"},
+    {"odd_size", {"render", "SCENE", "-o", "OUT.mp4", "--size", "161x96"}, "161"},
+    {"bad_size", {"render", "SCENE", "-o", "OUT.mp4", "--size", "big"}, "--size needs WxH"},
+    {"bad_mode",
+     {"render", "SCENE", "-o", "OUT.mp4", "--mode", "wire"},
+     "--mode must be one of shaded, wireframe, hidden-line, got 'wire'"},
+    {"bad_fps", {"render", "SCENE", "-o", "OUT.mp4", "--fps", "0"}, "--fps needs a whole number"},
+    {"unknown_command", {"rendr", "SCENE"}, "unknown command 'rendr' (did you mean 'render'?)"},
+    {"missing_scene", {"info", "OUT/nothere.yaml"}, "nothere.yaml: cannot open: No such file"},
+    {"no_output", {"render", "SCENE"}, "'render' needs an output: -o FILE"},
+    {"value_missing", {"still", "SCENE", "--time"}, "option --time needs a value"},
+};
+
+class CliBadRun : public CliScene, public ::testing::WithParamInterface<BadRun> {};
+
+TEST_P(CliBadRun, ExitsOneWithAMessageAndNoOutput) {
+  std::vector<std::string> args;
+  for (std::string a : GetParam().args) {
+    if (a == "SCENE") a = Scene();
+    if (a.rfind("OUT", 0) == 0) a = (dir_ / "result").string() + a.substr(3);
+    args.push_back(a);
+  }
+  const auto before = std::distance(fs::directory_iterator(dir_), fs::directory_iterator());
+  const Result r = Cli(args);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.err, HasSubstr(GetParam().message));
+  EXPECT_THAT(r.err, HasSubstr("crashreel: "));
+  // Nothing written: not under the requested name, not as a leftover temporary.
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), before);
+}
+
+INSTANTIATE_TEST_SUITE_P(Table, CliBadRun, ::testing::ValuesIn(kBadRuns),
+                         [](const auto& row) { return std::string(row.param.name); });
+
+TEST_F(CliScene, BadSceneFilesNameFileAndLine) {
+  WriteScene("camera: { zoom: 2, elevaton_deg: 10 }\n");
+  Result r = Cli({"info", Scene()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(
+      r.err,
+      HasSubstr(
+          "scene.yaml:8: unknown key 'elevaton_deg' in camera (did you mean 'elevation_deg'?)"));
+
+  WriteScene("");
+  test::WriteFile(dir_, "poses.csv",
+                  "time_s,segment,x_m,y_m,z_m,phi1_deg,phi2_deg,phi3_deg\n0,house,0,0,0,0,0,0\n0.1,"
+                  "house,one,0,0,0,0,0\n");
+  r = Cli({"still", Scene(), "--time", "0", "-o", Out("x.png")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.err, HasSubstr("poses.csv:3: x_m is not a number: 'one'"));
+  EXPECT_FALSE(fs::exists(Out("x.png")));
+
+  test::WriteFile(dir_, "poses.csv",
+                  "time_s,segment,x_m,y_m,z_m,phi1_deg,phi2_deg,phi3_deg\n0,neck,0,0,0,0,0,0\n");
+  r = Cli({"info", Scene()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.err, HasSubstr("occupant.yaml:3: segment 'house' has no poses in"));
+}
+
+TEST(Cli, HelpAndVersion) {
+  EXPECT_EQ(Cli({"--help"}).code, 0);
+  EXPECT_THAT(Cli({"--help"}).out, HasSubstr("still SCENE.yaml --time T"));
+  EXPECT_EQ(Cli({}).code, 1);
+  EXPECT_THAT(Cli({"--version"}).out, HasSubstr("crashreel 0."));
+}
+
+}  // namespace
+}  // namespace crashreel::cli
