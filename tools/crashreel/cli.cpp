@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +20,9 @@
 #include "tools/crashreel/scene_setup.hpp"
 
 namespace crashreel::cli {
+
+std::atomic<bool> g_interrupted{false};
+
 namespace {
 
 constexpr const char* kUsage =
@@ -282,6 +286,8 @@ void RenderMovie(const LoadedScene& scene, const Timeline& timeline, const std::
   const std::int64_t n = timeline.FrameCount();
   const auto started = std::chrono::steady_clock::now();
   for (std::int64_t k = 0; k < n; ++k) {
+    // Leaving by exception removes the partial movie (the sink's temporary file).
+    if (g_interrupted) throw Error(output, 0, "interrupted; nothing written");
     Image image;
     renderer.Draw(timeline.TimeOf(k), &image);
     sink->Write(std::move(image));

@@ -1,5 +1,6 @@
 // crashreel: thin main; everything else lives in the tested cli library.
 #include <malloc.h>
+#include <signal.h>
 
 #include <iostream>
 #include <string>
@@ -12,6 +13,10 @@ int main(int argc, char** argv) {
   // kernel and fault them in again (measured 21 -> 83 fps at 720p, rendering-notes.md).
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   mallopt(M_TOP_PAD, 64 << 20);
+  struct sigaction action = {};
+  action.sa_handler = [](int) { crashreel::cli::g_interrupted = true; };
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
   std::ios::sync_with_stdio(false);
   const std::vector<std::string> args(argv + 1, argv + argc);
   return crashreel::cli::Run(args, std::cout, std::cerr);
