@@ -152,9 +152,7 @@ class Reader {
       if (s == name) return value;
       names.push_back(name);
     }
-    std::string message = key + " must be one of " + Join(names) + ", got '" + s + "'";
-    if (const auto near = NearestWord(s, names)) message += " (did you mean '" + *near + "'?)";
-    Fail(node, message);
+    Fail(node, OneOfMessage(key, s, names));
   }
 
   static std::string Join(const std::vector<std::string_view>& words) {
@@ -336,14 +334,9 @@ SceneSpec LoadScene(const std::filesystem::path& path) {
                 if (k == "preset") {
                   c.preset = r.String(v, "camera.preset");
                   const auto& names = CameraPresetNames();
-                  if (std::find(names.begin(), names.end(), c.preset) == names.end()) {
-                    std::vector<std::string_view> views(names.begin(), names.end());
-                    std::string message = "camera.preset must be one of " + Reader::Join(views) +
-                                          ", got '" + c.preset + "'";
-                    if (const auto near = NearestWord(c.preset, views))
-                      message += " (did you mean '" + *near + "'?)";
-                    r.Fail(v, message);
-                  }
+                  const std::vector<std::string_view> views(names.begin(), names.end());
+                  if (!IsOneOf(c.preset, views))
+                    r.Fail(v, OneOfMessage("camera.preset", c.preset, views));
                 } else if (k == "projection") {
                   c.perspective = r.Choice<bool>(v, "camera.projection",
                                                  {{"ortho", false}, {"perspective", true}});

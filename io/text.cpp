@@ -94,4 +94,18 @@ std::optional<std::string> NearestWord(std::string_view word,
   return std::nullopt;
 }
 
+std::string OneOfMessage(std::string_view what, std::string_view value,
+                         std::span<const std::string_view> choices) {
+  std::string list;
+  for (const auto c : choices) list += (list.empty() ? "" : ", ") + std::string(c);
+  std::string message =
+      std::string(what) + " must be one of " + list + ", got '" + std::string(value) + "'";
+  if (const auto near = NearestWord(value, choices)) message += " (did you mean '" + *near + "'?)";
+  return message;
+}
+
+bool IsOneOf(std::string_view value, std::span<const std::string_view> choices) {
+  return std::find(choices.begin(), choices.end(), value) != choices.end();
+}
+
 }  // namespace crashreel

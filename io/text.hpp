@@ -18,6 +18,11 @@ std::vector<std::string_view> Split(std::string_view s, char separator);
 std::optional<double> ParseDouble(std::string_view s);
 /// Reads a whole file; throws crashreel::Error "file: cannot open: reason".
 std::string ReadTextFile(const std::string& path);
+/// "what must be one of a, b, c, got 'x' (did you mean 'b'?)", the suggestion only when close.
+std::string OneOfMessage(std::string_view what, std::string_view value,
+                         std::span<const std::string_view> choices);
+/// Whether `value` is one of `choices`.
+bool IsOneOf(std::string_view value, std::span<const std::string_view> choices);
 /// The candidate closest to `word` by edit distance, if it is close enough to be a likely typo.
 std::optional<std::string> NearestWord(std::string_view word,
                                        std::span<const std::string_view> candidates);

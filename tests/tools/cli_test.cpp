@@ -220,3 +220,26 @@ TEST(Cli, HelpAndVersion) {
 
 }  // namespace
 }  // namespace crashreel::cli
+
+namespace crashreel::cli {
+namespace {
+
+TEST(CliDemo, WritesMovieAndStillsFromTheBundledAssets) {
+  const auto dir = test::ScratchDir("cli_demo");
+  const Result r = Cli({"demo", "-o", (dir / "out").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const DecodedVideo video = DecodeVideo(dir / "out" / "movie.mp4");
+  EXPECT_GT(video.frames.size(), 30u);
+  EXPECT_EQ(video.width, 1280);
+  int stills = 0;
+  for (const auto& entry : fs::directory_iterator(dir / "out" / "stills")) {
+    const Image still = ReadPng(entry.path());
+    // Not a blank frame: the occupant and seat cover a good part of the picture.
+    EXPECT_LT(test::CountColor(still, 255, 255, 255), still.width * still.height * 9 / 10);
+    ++stills;
+  }
+  EXPECT_GE(stills, 4);
+}
+
+}  // namespace
+}  // namespace crashreel::cli

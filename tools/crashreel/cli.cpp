@@ -140,15 +140,11 @@ template <typename E>
 E ParseChoice(const std::string& flag, const std::string& text,
               std::initializer_list<std::pair<std::string_view, E>> choices) {
   std::vector<std::string_view> names;
-  std::string list;
   for (const auto& [name, value] : choices) {
     if (text == name) return value;
     names.push_back(name);
-    list += (list.empty() ? "" : ", ") + std::string(name);
   }
-  std::string message = flag + " must be one of " + list + ", got '" + text + "'";
-  if (const auto near = NearestWord(text, names)) message += " (did you mean '" + *near + "'?)";
-  throw UsageError(message);
+  throw UsageError(OneOfMessage(flag, text, names));
 }
 
 void ApplyOverrides(const Arguments& a, SceneSpec* spec) {
@@ -174,14 +170,8 @@ void ApplyOverrides(const Arguments& a, SceneSpec* spec) {
         "--ref", *v, {{"sled", RefFrame::kSled}, {"ground", RefFrame::kGround}});
   if (const auto* v = a.Value("--camera")) {
     const auto& names = CameraPresetNames();
-    if (std::find(names.begin(), names.end(), *v) == names.end()) {
-      std::vector<std::string_view> views(names.begin(), names.end());
-      std::string list;
-      for (auto n : views) list += (list.empty() ? "" : ", ") + std::string(n);
-      std::string message = "--camera must be one of " + list + ", got '" + *v + "'";
-      if (const auto near = NearestWord(*v, views)) message += " (did you mean '" + *near + "'?)";
-      throw UsageError(message);
-    }
+    const std::vector<std::string_view> views(names.begin(), names.end());
+    if (!IsOneOf(*v, views)) throw UsageError(OneOfMessage("--camera", *v, views));
     spec->camera.preset = *v;
     // A preset on the command line replaces an explicit camera of the scene.
     spec->camera.eye.reset();
