@@ -43,4 +43,4 @@ crashreel_test_suite(render_gl_tests IMAGES LABEL gl SOURCES ${render_gl_tests}
 
 file(GLOB tools_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*_test.cpp)
 crashreel_test_suite(tools_tests IMAGES LABEL gl SOURCES ${tools_tests}
-                     LIBS crashreel_cli PkgConfig::LIBAV)
+                     LIBS crashreel_cli crashreel_assetgen PkgConfig::LIBAV)

@@ -97,6 +97,10 @@ PolyMesh Capsule(double r, double half_length, int slices, int stacks_per_cap) {
     const double theta = 0.5 * kPi * j / stacks_per_cap;
     profile.emplace_back(-half_length - r * std::cos(theta), j == 0 ? 0.0 : std::sin(theta));
   }
+  // Rings along the straight part about one radius apart: contact checks sample vertices.
+  const int rings = static_cast<int>(std::ceil(2 * half_length / r));
+  for (int j = 1; j < rings; ++j)
+    profile.emplace_back(-half_length + 2 * half_length * j / rings, 1.0);
   for (int j = stacks_per_cap; j >= 0; --j) {
     const double theta = 0.5 * kPi * j / stacks_per_cap;
     profile.emplace_back(half_length + r * std::cos(theta), j == 0 ? 0.0 : std::sin(theta));

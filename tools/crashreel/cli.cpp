@@ -39,6 +39,7 @@ constexpr const char* kUsage =
     "overrides of scene keys (render, still, info):\n"
     "  --size WxH  --fps N  --slowdown K  --crf N  --preset NAME (x264)\n"
     "  --mode shaded|wireframe|hidden-line  --ref sled|ground  --camera PRESET\n"
+    "  --zoom Z  --azimuth DEG  --elevation DEG\n"
     "  --no-grid  --no-time  --no-aa\n"
     "\n"
     "other: --help, --version\n";
@@ -61,9 +62,10 @@ struct Arguments {
 };
 
 const std::vector<Flag> kOverrideFlags = {
-    {"--size", true},     {"--fps", true},      {"--slowdown", true}, {"--crf", true},
-    {"--preset", true},   {"--mode", true},     {"--ref", true},      {"--camera", true},
-    {"--no-grid", false}, {"--no-time", false}, {"--no-aa", false}};
+    {"--size", true},     {"--fps", true},     {"--slowdown", true},  {"--crf", true},
+    {"--preset", true},   {"--mode", true},    {"--ref", true},       {"--camera", true},
+    {"--zoom", true},     {"--azimuth", true}, {"--elevation", true}, {"--no-grid", false},
+    {"--no-time", false}, {"--no-aa", false}};
 
 Arguments Parse(const std::string& command, const std::vector<std::string>& args,
                 std::vector<Flag> flags) {
@@ -177,6 +179,18 @@ void ApplyOverrides(const Arguments& a, SceneSpec* spec) {
     spec->camera.eye.reset();
     spec->camera.target.reset();
   }
+  if (const auto* v = a.Value("--zoom")) spec->camera.zoom = ParsePositive("--zoom", *v);
+  auto angle = [&](const char* flag, int limit, double* out) {
+    if (const auto* v = a.Value(flag)) {
+      const auto d = ParseDouble(*v);
+      if (!d || !std::isfinite(*d) || std::abs(*d) > limit)
+        throw UsageError(std::string(flag) + " needs degrees within -" + std::to_string(limit) +
+                         ".." + std::to_string(limit) + ", got '" + *v + "'");
+      *out = *d;
+    }
+  };
+  angle("--azimuth", 360, &spec->camera.azimuth_deg);
+  angle("--elevation", 90, &spec->camera.elevation_deg);
   if (a.Has("--no-grid")) spec->view.grid = false;
   if (a.Has("--no-time")) spec->overlay.time = false;
   if (a.Has("--no-aa")) spec->output.antialias = false;
