@@ -180,11 +180,142 @@ BryantAngles Degrees(const Eigen::Vector3d& v) {
   return {v.x() * kDegToRad, v.y() * kDegToRad, v.z() * kDegToRad};
 }
 
+std::vector<std::string_view> PresetViews() {
+  const auto& names = CameraPresetNames();
+  return {names.begin(), names.end()};
+}
+
+CameraKeySpec ParseCameraKey(const Reader& r, const YAML::Node& item, double unit,
+                             const std::string& w, const std::vector<CameraKeySpec>& before) {
+  CameraKeySpec key;
+  key.line = Reader::Line(item);
+  bool have_t = false;
+  r.ForEach(item, w + "keys entry",
+            {"t", "preset", "zoom", "azimuth_deg", "elevation_deg", "pan", "eye", "target"},
+            [&](const std::string& k, const YAML::Node& v) {
+              if (k == "t") {
+                key.t = r.Number(v, "t");
+                have_t = true;
+              } else if (k == "preset") {
+                key.preset = r.String(v, "preset");
+                if (!IsOneOf(*key.preset, PresetViews()))
+                  r.Fail(v, OneOfMessage("preset", *key.preset, PresetViews()));
+              } else if (k == "zoom") {
+                key.zoom = r.Positive(v, "zoom");
+              } else if (k == "azimuth_deg") {
+                key.azimuth_deg = r.Number(v, "azimuth_deg");
+              } else if (k == "elevation_deg") {
+                key.elevation_deg = r.Number(v, "elevation_deg");
+                if (std::abs(*key.elevation_deg) > 90)
+                  r.Fail(v, "elevation_deg must be within -90..90");
+              } else if (k == "pan") {
+                key.pan = r.Vector<2>(v, "pan");
+              } else if (k == "eye") {
+                key.eye = r.Vector<3>(v, "eye") * unit;
+              } else {
+                key.target = r.Vector<3>(v, "target") * unit;
+              }
+            });
+  if (!have_t) r.Fail(item, "camera key without t (its simulation time, seconds)");
+  if (!before.empty() && !(key.t > before.back().t))
+    r.Fail(item, "camera keys must have increasing t: " + item["t"].Scalar() +
+                     " does not follow line " + std::to_string(before.back().line));
+  if (static_cast<bool>(key.eye) != static_cast<bool>(key.target))
+    r.Fail(item, "a camera key with eye needs target too (and the other way round)");
+  return key;
+}
+
+// The camera map of a scene or a camera script; `where` names it in messages.
+CameraSpec ParseCamera(const Reader& r, const YAML::Node& camera, double unit,
+                       const std::string& where) {
+  CameraSpec c;
+  c.line = Reader::Line(camera);
+  const std::string w = where + ".";
+  r.ForEach(camera, where,
+            {"preset", "projection", "zoom", "azimuth_deg", "elevation_deg", "pan", "eye", "target",
+             "up", "fov_deg", "ortho_height", "fit", "bounds", "keys", "units"},
+            [&](const std::string& k, const YAML::Node& v) {
+              if (k == "preset") {
+                c.preset = r.String(v, w + "preset");
+                if (!IsOneOf(c.preset, PresetViews()))
+                  r.Fail(v, OneOfMessage(w + "preset", c.preset, PresetViews()));
+              } else if (k == "projection") {
+                c.perspective =
+                    r.Choice<bool>(v, w + "projection", {{"ortho", false}, {"perspective", true}});
+              } else if (k == "zoom") {
+                c.zoom = r.Positive(v, w + "zoom");
+              } else if (k == "azimuth_deg") {
+                c.azimuth_deg = r.Number(v, w + "azimuth_deg");
+              } else if (k == "elevation_deg") {
+                c.elevation_deg = r.Number(v, w + "elevation_deg");
+                if (std::abs(c.elevation_deg) > 90)
+                  r.Fail(v, w + "elevation_deg must be within -90..90");
+              } else if (k == "pan") {
+                c.pan = r.Vector<2>(v, w + "pan");
+              } else if (k == "eye") {
+                c.eye = r.Vector<3>(v, w + "eye") * unit;
+              } else if (k == "target") {
+                c.target = r.Vector<3>(v, w + "target") * unit;
+              } else if (k == "up") {
+                c.up = r.Vector<3>(v, w + "up");
+                if (c.up->norm() < 1e-12) r.Fail(v, w + "up must not be zero");
+              } else if (k == "fov_deg") {
+                c.fov_deg = r.Positive(v, w + "fov_deg");
+                if (c.fov_deg >= 179) r.Fail(v, w + "fov_deg must be below 179");
+              } else if (k == "ortho_height") {
+                c.ortho_height = r.Positive(v, w + "ortho_height") * unit;
+              } else if (k == "fit") {
+                const CameraFit fit = r.Choice<CameraFit>(
+                    v, w + "fit",
+                    {{"animation", CameraFit::kAnimation}, {"initial", CameraFit::kInitial}});
+                if (c.fit != CameraFit::kBounds) c.fit = fit;
+              } else if (k == "bounds") {
+                if (!v.IsSequence() || v.size() != 2)
+                  r.Fail(v, w + "bounds must be [[x, y, z], [x, y, z]] (two opposite corners)");
+                const Eigen::Vector3d a = r.Vector<3>(v[0], w + "bounds") * unit;
+                const Eigen::Vector3d b = r.Vector<3>(v[1], w + "bounds") * unit;
+                c.bounds = Eigen::AlignedBox3d(a.cwiseMin(b), a.cwiseMax(b));
+                if ((c.bounds.sizes().array() <= 0).all())
+                  r.Fail(v, w + "bounds is a single point");
+                c.fit = CameraFit::kBounds;
+              } else if (k == "keys") {
+                if (!v.IsSequence() || v.size() == 0)
+                  r.Fail(v, w + "keys must be a list of { t: SECONDS, ... }");
+                for (const auto& item : v)
+                  c.keys.push_back(ParseCameraKey(r, item, unit, w, c.keys));
+              }
+              // `units` was applied by the caller.
+            });
+  if (c.target && !c.eye) r.Fail(camera, w + "target needs " + w + "eye (the explicit camera)");
+  if (c.eye && !c.target) r.Fail(camera, w + "eye needs " + w + "target (the explicit camera)");
+  if (c.eye && (*c.eye - *c.target).norm() < 1e-9)
+    r.Fail(camera, w + "eye and " + w + "target are the same point");
+  // Keys are all dials or all explicit eyes: the two do not interpolate into each other.
+  const bool explicit_path = c.Explicit() || (!c.keys.empty() && c.keys[0].eye);
+  for (const auto& key : c.keys) {
+    const bool dials = key.preset || key.azimuth_deg || key.elevation_deg || key.zoom || key.pan;
+    if ((explicit_path && dials) || (!explicit_path && key.eye))
+      throw Error(r.name(), key.line,
+                  "camera keys mix explicit eye/target with presets and dials; use one kind");
+  }
+  return c;
+}
+
 }  // namespace
 
 const std::vector<std::string>& CameraPresetNames() {
   static const std::vector<std::string> names = {"side", "right", "front", "rear", "top", "iso"};
   return names;
+}
+
+CameraSpec LoadCameraScript(const std::filesystem::path& path, double metres_per_unit) {
+  const Reader r(path);
+  double unit = metres_per_unit;
+  if (const YAML::Node units = r.root()["units"]; units.IsDefined())
+    unit = r.LengthUnit(units, "units");
+  CameraSpec c = ParseCamera(r, r.root(), unit, "the camera script");
+  c.file = path;
+  return c;
 }
 
 OccupantSpec LoadOccupant(const std::filesystem::path& path) {
@@ -245,11 +376,12 @@ SceneSpec LoadScene(const std::filesystem::path& path) {
   const Reader r(path);
   SceneSpec scene;
   scene.file = path;
-  YAML::Node objects, occupant_node;
-  bool have_poses = false, have_occupant = false;
+  YAML::Node objects, occupant_node, grid_node;
+  bool have_poses = false, have_occupant = false, have_grid = false;
   r.ForEach(
       r.root(), "the scene",
-      {"poses", "sled", "occupant", "units", "objects", "view", "camera", "output", "overlay"},
+      {"poses", "sled", "occupant", "units", "objects", "seat2", "view", "camera", "output",
+       "overlay"},
       [&](const std::string& key, const YAML::Node& value) {
         if (key == "poses") {
           scene.poses = r.File(value, "poses");
@@ -279,12 +411,12 @@ SceneSpec LoadScene(const std::filesystem::path& path) {
                   scene.view.ref = r.Choice<RefFrame>(
                       v, "view.ref", {{"sled", RefFrame::kSled}, {"ground", RefFrame::kGround}});
                 else if (k == "grid")
-                  scene.view.grid = r.Bool(v, "view.grid");
+                  grid_node = v, have_grid = true;
                 else
                   scene.view.background = r.Color(v, "view.background");
               });
-        } else if (key == "camera") {
-          // Lengths in the camera are read after `units` is known; keep the node.
+        } else if (key == "camera" || key == "seat2") {
+          // Lengths in these are read after `units` is known.
         } else if (key == "output") {
           r.ForEach(value, "output", {"size", "fps", "slowdown", "crf", "preset", "antialias"},
                     [&](const std::string& k, const YAML::Node& v) {
@@ -307,14 +439,22 @@ SceneSpec LoadScene(const std::filesystem::path& path) {
                       }
                     });
         } else if (key == "overlay") {
-          r.ForEach(value, "overlay", {"time", "time_format", "title"},
+          r.ForEach(value, "overlay", {"time", "time_format", "time_unit", "title", "frame"},
                     [&](const std::string& k, const YAML::Node& v) {
-                      if (k == "time")
-                        scene.overlay.time = r.Bool(v, "overlay.time");
-                      else if (k == "time_format")
-                        scene.overlay.time_format = r.String(v, "overlay.time_format");
-                      else
-                        scene.overlay.title = r.String(v, "overlay.title");
+                      OverlaySpec& o = scene.overlay;
+                      if (k == "time") {
+                        o.time = r.Bool(v, "overlay.time");
+                      } else if (k == "time_format") {
+                        o.time_format = r.String(v, "overlay.time_format");
+                        o.time_format_line = Reader::Line(v);
+                      } else if (k == "time_unit") {
+                        o.time_unit = r.Choice<std::string>(v, "overlay.time_unit",
+                                                            {{"s", "s"}, {"ms", "ms"}});
+                      } else if (k == "frame") {
+                        o.frame = r.Bool(v, "overlay.frame");
+                      } else {
+                        o.title = r.String(v, "overlay.title");
+                      }
                     });
         }
       });
@@ -325,49 +465,33 @@ SceneSpec LoadScene(const std::filesystem::path& path) {
   scene.occupant = LoadOccupant(r.File(occupant_node, "occupant"));
 
   const double unit = scene.metres_per_unit;
-  if (const YAML::Node camera = r.root()["camera"]; camera.IsDefined()) {
-    CameraSpec& c = scene.camera;
-    r.ForEach(camera, "camera",
-              {"preset", "projection", "zoom", "azimuth_deg", "elevation_deg", "pan", "eye",
-               "target", "up", "fov_deg", "ortho_height"},
-              [&](const std::string& k, const YAML::Node& v) {
-                if (k == "preset") {
-                  c.preset = r.String(v, "camera.preset");
-                  const auto& names = CameraPresetNames();
-                  const std::vector<std::string_view> views(names.begin(), names.end());
-                  if (!IsOneOf(c.preset, views))
-                    r.Fail(v, OneOfMessage("camera.preset", c.preset, views));
-                } else if (k == "projection") {
-                  c.perspective = r.Choice<bool>(v, "camera.projection",
-                                                 {{"ortho", false}, {"perspective", true}});
-                } else if (k == "zoom") {
-                  c.zoom = r.Positive(v, "camera.zoom");
-                } else if (k == "azimuth_deg") {
-                  c.azimuth_deg = r.Number(v, "camera.azimuth_deg");
-                } else if (k == "elevation_deg") {
-                  c.elevation_deg = r.Number(v, "camera.elevation_deg");
-                  if (std::abs(c.elevation_deg) > 90)
-                    r.Fail(v, "camera.elevation_deg must be within -90..90");
-                } else if (k == "pan") {
-                  c.pan = r.Vector<2>(v, "camera.pan");
-                } else if (k == "eye") {
-                  c.eye = r.Vector<3>(v, "camera.eye") * unit;
-                } else if (k == "target") {
-                  c.target = r.Vector<3>(v, "camera.target") * unit;
-                } else if (k == "up") {
-                  c.up = r.Vector<3>(v, "camera.up");
-                  if (c.up->norm() < 1e-12) r.Fail(v, "camera.up must not be zero");
-                } else if (k == "fov_deg") {
-                  c.fov_deg = r.Positive(v, "camera.fov_deg");
-                  if (c.fov_deg >= 179) r.Fail(v, "camera.fov_deg must be below 179");
-                } else if (k == "ortho_height") {
-                  c.ortho_height = r.Positive(v, "camera.ortho_height") * unit;
-                }
-              });
-    if (c.target && !c.eye) r.Fail(camera, "camera.target needs camera.eye (the explicit camera)");
-    if (c.eye && !c.target) r.Fail(camera, "camera.eye needs camera.target (the explicit camera)");
-    if (c.eye && (*c.eye - *c.target).norm() < 1e-9)
-      r.Fail(camera, "camera.eye and camera.target are the same point");
+  if (const YAML::Node camera = r.root()["camera"]; camera.IsDefined())
+    scene.camera = ParseCamera(r, camera, unit, "camera");
+  scene.camera.file = path;
+
+  if (have_grid) {
+    if (grid_node.IsMap()) {
+      r.ForEach(grid_node, "view.grid", {"spacing", "z"},
+                [&](const std::string& k, const YAML::Node& v) {
+                  if (k == "spacing")
+                    scene.view.grid_spacing = r.Positive(v, "view.grid.spacing") * unit;
+                  else
+                    scene.view.grid_z = r.Number(v, "view.grid.z") * unit;
+                });
+    } else {
+      scene.view.grid = r.Bool(grid_node, "view.grid");
+    }
+  }
+  if (const YAML::Node seat2 = r.root()["seat2"]; seat2.IsDefined()) {
+    Seat2Spec s2;
+    if (seat2.IsMap()) {
+      r.ForEach(seat2, "seat2", {"row_pitch"}, [&](const std::string&, const YAML::Node& v) {
+        s2.row_pitch = r.Positive(v, "seat2.row_pitch") * unit;
+      });
+      scene.seat2 = s2;
+    } else if (r.Bool(seat2, "seat2")) {
+      scene.seat2 = s2;
+    }
   }
 
   for (const auto& item : objects) {
@@ -378,7 +502,7 @@ SceneSpec LoadScene(const std::filesystem::path& path) {
     bool have_geometry = false;
     const std::string where = "objects entry at line " + std::to_string(object.line);
     r.ForEach(item, where,
-              {"name", "geometry", "attach", "position", "bryant_deg", "color", "units"},
+              {"name", "geometry", "attach", "position", "bryant_deg", "color", "units", "row"},
               [&](const std::string& k, const YAML::Node& v) {
                 if (k == "name") {
                   object.name = r.String(v, "name");
@@ -394,6 +518,8 @@ SceneSpec LoadScene(const std::filesystem::path& path) {
                   placement.angles = Degrees(r.Vector<3>(v, "bryant_deg"));
                 } else if (k == "color") {
                   object.color = r.Color(v, "color");
+                } else if (k == "row") {
+                  object.row = r.Bool(v, "row");
                 } else {
                   object.metres_per_unit = r.LengthUnit(v, "units");
                 }

@@ -6,6 +6,7 @@
 /// for a misspelt one.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -42,14 +43,41 @@ struct ObjectSpec {
   Pose placement;  ///< X_FrameObject, metres
   Eigen::Vector3f color{0.6f, 0.6f, 0.65f};
   double metres_per_unit = 1;
+  bool row = false;  ///< part of the seat row that `seat2` copies
   int line = 0;
+};
+
+/// The seed's "Seat 2": a copy of the seat row one row pitch ahead (+x, sled frame), whose back
+/// is the head-strike target.
+struct Seat2Spec {
+  double row_pitch = 35 * 0.0254;  ///< metres
 };
 
 struct ViewSpec {
   ViewMode mode = ViewMode::kShaded;
   RefFrame ref = RefFrame::kSled;
   bool grid = true;
+  std::optional<double> grid_spacing;  ///< metres; chosen from the scene units when unset
+  std::optional<double> grid_z;        ///< metres; the floor plane of the grid
   Eigen::Vector3f background{1, 1, 1};
+};
+
+/// One key of a scripted camera: any subset of the camera's settings at a simulation time;
+/// what a key leaves out it inherits from the key before (the first from the camera itself).
+struct CameraKeySpec {
+  double t = 0;  ///< seconds
+  std::optional<std::string> preset;
+  std::optional<double> zoom, azimuth_deg, elevation_deg;
+  std::optional<Eigen::Vector2d> pan;
+  std::optional<Eigen::Vector3d> eye, target;  ///< metres
+  int line = 0;
+};
+
+/// What the camera is fitted to, once for the whole render.
+enum class CameraFit {
+  kAnimation,  ///< everything the animation covers in the chosen frame
+  kInitial,    ///< the first instant only
+  kBounds,     ///< a given box: identical framing for every run rendered with the scene
 };
 
 /// Camera settings as written; unset optionals leave the choice to presets and fitting.
@@ -64,6 +92,11 @@ struct CameraSpec {
   std::optional<Eigen::Vector3d> eye, target, up;
   double fov_deg = 30;
   std::optional<double> ortho_height;  ///< metres
+  CameraFit fit = CameraFit::kAnimation;
+  Eigen::AlignedBox3d bounds;  ///< for kBounds, metres
+  std::vector<CameraKeySpec> keys;
+  std::filesystem::path file;  ///< where the camera was read (scene or camera script)
+  int line = 0;
   bool Explicit() const { return eye.has_value(); }
 };
 
@@ -79,8 +112,11 @@ struct OutputSpec {
 
 struct OverlaySpec {
   bool time = true;
-  std::string time_format = "t = %.3f s";
+  std::string time_format = "t = %.3f s";  ///< printf-like, one floating conversion
+  std::string time_unit = "s";             ///< s or ms: the unit t is printed in
+  int time_format_line = 0;
   std::string title;
+  bool frame = false;  ///< frame number as well
 };
 
 struct SceneSpec {
@@ -91,6 +127,7 @@ struct SceneSpec {
   std::optional<std::filesystem::path> sled;
   OccupantSpec occupant;
   std::vector<ObjectSpec> objects;
+  std::optional<Seat2Spec> seat2;
   ViewSpec view;
   CameraSpec camera;
   OutputSpec output;
@@ -98,6 +135,9 @@ struct SceneSpec {
 };
 
 SceneSpec LoadScene(const std::filesystem::path& path);
+/// A camera script: a YAML file holding what a scene's `camera:` holds (keys, preset, dials,
+/// explicit eye...), lengths in `units` (key `units:` in the file overrides it).
+CameraSpec LoadCameraScript(const std::filesystem::path& path, double metres_per_unit);
 OccupantSpec LoadOccupant(const std::filesystem::path& path);
 
 /// The camera presets that `camera.preset` accepts.

@@ -62,47 +62,56 @@ Eigen::Matrix4f ProjectionMatrix(const Camera& c, double aspect) {
   return m.cast<float>();
 }
 
-void FitClipPlanes(Camera* c, const Eigen::AlignedBox3d& bounds) {
+Eigen::Vector3d CameraRight(const Camera& c) { return CameraBasis(c).right; }
+Eigen::Vector3d CameraUp(const Camera& c) { return CameraBasis(c).up; }
+
+std::vector<Eigen::Vector3d> Corners(const Eigen::AlignedBox3d& box) {
+  std::vector<Eigen::Vector3d> corners;
+  for (int i = 0; i < 8; ++i)
+    corners.push_back(box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i)));
+  return corners;
+}
+
+void FitClipPlanes(Camera* c, const std::vector<Eigen::Vector3d>& points) {
   const Basis b = CameraBasis(*c);
   double lo = 1e300, hi = -1e300;
-  for (int i = 0; i < 8; ++i) {
-    const double d =
-        b.forward.dot(bounds.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i)) - c->eye);
+  for (const auto& p : points) {
+    const double d = b.forward.dot(p - c->eye);
     lo = std::min(lo, d);
     hi = std::max(hi, d);
   }
+  if (points.empty()) lo = hi = (c->target - c->eye).norm();
   const double span = std::max(hi - lo, 1e-3);
   c->far_clip = hi + 0.1 * span + 1e-3;
   // Perspective depth precision wants near as far out as possible; orthographic allows any.
   c->near_clip = std::max(lo - 0.1 * span, c->far_clip * 1e-4);
 }
 
-void FitToBounds(Camera* c, const Eigen::AlignedBox3d& bounds, double aspect, double margin) {
-  CRASHREEL_ASSERT(!bounds.isEmpty());
+void FitToPoints(Camera* c, const std::vector<Eigen::Vector3d>& points, double aspect,
+                 double margin) {
+  CRASHREEL_ASSERT(!points.empty());
   const Basis b = CameraBasis(*c);
-  const Eigen::Vector3d centre = bounds.center();
-  // Extents of the box seen along the view direction, about its centre.
-  double half_w = 0, half_h = 0, half_d = 0;
-  for (int i = 0; i < 8; ++i) {
-    const Eigen::Vector3d r =
-        bounds.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i)) - centre;
-    half_w = std::max(half_w, std::abs(b.right.dot(r)));
-    half_h = std::max(half_h, std::abs(b.up.dot(r)));
-    half_d = std::max(half_d, std::abs(b.forward.dot(r)));
+  // The extent of the points across and along the view, in the camera's axes.
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  for (const auto& p : points) {
+    const Eigen::Vector3d q(b.right.dot(p), b.up.dot(p), b.forward.dot(p));
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
   }
+  const Eigen::Vector3d mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
+  const Eigen::Vector3d centre = mid.x() * b.right + mid.y() * b.up + mid.z() * b.forward;
   const double scale = 1.0 / (1.0 - 2 * margin);
-  const double need_h = 2 * std::max(half_h, half_w / aspect) * scale;
-  const double height = std::max(need_h, 1e-3);
+  const double height = std::max(2 * std::max(half.y(), half.x() / aspect) * scale, 1e-3);
   double distance;
   if (c->projection == Projection::kPerspective) {
-    distance = half_d + 0.5 * height / std::tan(0.5 * c->fov_deg * kDegToRad);
+    distance = half.z() + 0.5 * height / std::tan(0.5 * c->fov_deg * kDegToRad);
   } else {
-    distance = half_d + std::max(height, 1.0);
+    distance = half.z() + std::max(height, 1.0);
     c->ortho_height = height;
   }
   c->target = centre;
   c->eye = centre - distance * b.forward;
-  FitClipPlanes(c, bounds);
+  FitClipPlanes(c, points);
 }
 
 }  // namespace crashreel::render

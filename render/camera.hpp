@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <vector>
 
 namespace crashreel::render {
 
@@ -27,13 +28,20 @@ Eigen::Matrix4f ViewMatrix(const Camera& camera);
 /// Eye-to-clip matrix for an image of the given aspect (width / height).
 Eigen::Matrix4f ProjectionMatrix(const Camera& camera, double aspect);
 
-/// Sets near and far planes so that `bounds` (world) lies between them with a margin.
-void FitClipPlanes(Camera* camera, const Eigen::AlignedBox3d& bounds);
+/// Sets near and far planes so that `points` (world) lie between them with a margin.
+void FitClipPlanes(Camera* camera, const std::vector<Eigen::Vector3d>& points);
 
-/// Moves the eye along the viewing direction and sets ortho_height (or the distance, for
-/// perspective) so that `bounds` fills the image with `margin` (fraction of the image) left
-/// free at the tighter side. Direction and up are kept.
-void FitToBounds(Camera* camera, const Eigen::AlignedBox3d& bounds, double aspect,
+/// Centres the view on `points` and sets ortho_height (or the distance, for perspective) so
+/// that they fill the image with `margin` (fraction of the image) left free at the tighter
+/// side. The viewing direction and up are kept; clip planes are fitted too.
+void FitToPoints(Camera* camera, const std::vector<Eigen::Vector3d>& points, double aspect,
                  double margin = 0.05);
+
+/// The eight corners of a box, for fitting to a box.
+std::vector<Eigen::Vector3d> Corners(const Eigen::AlignedBox3d& box);
+
+/// The camera's right and up unit vectors in world coordinates (image x and y).
+Eigen::Vector3d CameraRight(const Camera& camera);
+Eigen::Vector3d CameraUp(const Camera& camera);
 
 }  // namespace crashreel::render

@@ -7,6 +7,28 @@
 #include "sim/kinematics/units.hpp"
 
 namespace crashreel::render {
+namespace {
+
+// Exactly overhead leaves the image up undefined; elevations stop just short of the poles.
+constexpr double kMaxElevation = 89.999;
+
+Camera Oriented(double azimuth_deg, double elevation_deg, const Eigen::Vector3d& target,
+                double distance) {
+  const double el = std::clamp(elevation_deg, -kMaxElevation, kMaxElevation);
+  Camera c;
+  c.target = target;
+  c.eye = target + distance * EyeDirection(azimuth_deg, el);
+  c.up = {0, 0, -1};
+  // Near the poles the limit of the projected vertical keeps the image from spinning: looking
+  // down, the far side (away from the eye's horizontal direction) is image up.
+  if (std::abs(el) > 89.0) {
+    const double az = azimuth_deg * kDegToRad;
+    c.up = (el > 0 ? -1.0 : 1.0) * Eigen::Vector3d(std::cos(az), std::sin(az), 0);
+  }
+  return c;
+}
+
+}  // namespace
 
 bool PresetAngles(std::string_view preset, double* azimuth, double* elevation) {
   // SAE axes: x forward, y to the occupant's right, z down.
@@ -32,46 +54,70 @@ bool PresetAngles(std::string_view preset, double* azimuth, double* elevation) {
   return false;
 }
 
-Camera FramedCamera(const ViewRequest& request, const Eigen::AlignedBox3d& bounds, double aspect) {
-  double azimuth = 0, elevation = 0;
-  const bool known = PresetAngles(request.preset, &azimuth, &elevation);
-  CRASHREEL_ASSERT(known);
-  azimuth = (azimuth + request.azimuth_deg) * kDegToRad;
-  // Exactly overhead leaves the image up undefined; stop just short of it.
-  elevation = std::clamp(elevation + request.elevation_deg, -89.999, 89.999) * kDegToRad;
-  const Eigen::Vector3d horizontal(std::cos(azimuth), std::sin(azimuth), 0);
-  const Eigen::Vector3d to_eye =
-      std::cos(elevation) * horizontal + std::sin(elevation) * Eigen::Vector3d(0, 0, -1);
+Eigen::Vector3d EyeDirection(double azimuth_deg, double elevation_deg) {
+  const double az = azimuth_deg * kDegToRad, el = elevation_deg * kDegToRad;
+  return std::cos(el) * Eigen::Vector3d(std::cos(az), std::sin(az), 0) +
+         std::sin(el) * Eigen::Vector3d(0, 0, -1);
+}
 
-  Camera c;
-  c.projection = request.perspective ? Projection::kPerspective : Projection::kOrthographic;
-  c.fov_deg = request.fov_deg;
-  c.up = {0, 0, -1};
-  // Near the poles, the limit of the projected vertical keeps the image from spinning.
-  if (std::abs(elevation) > 89.0 * kDegToRad) c.up = (elevation > 0 ? -1.0 : 1.0) * horizontal;
-  const Eigen::Vector3d centre =
-      bounds.isEmpty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(bounds.center());
-  c.target = centre;
-  c.eye = centre + to_eye;
-  FitToBounds(&c, bounds.isEmpty() ? Eigen::AlignedBox3d(centre, centre) : bounds, aspect);
+Extent Extent::Of(const std::vector<Eigen::Vector3d>& points) {
+  Extent e;
+  if (points.empty()) return e;
+  Eigen::AlignedBox3d box;
+  for (const auto& p : points) box.extend(p);
+  e.centre = box.center();
+  e.radius = 1e-3;
+  for (const auto& p : points) e.radius = std::max(e.radius, (p - e.centre).norm());
+  return e;
+}
 
-  // Zoom and pan after fitting, so that zoom 1 and pan 0 are the fitted view.
+FittedView FitView(double azimuth_deg, double elevation_deg,
+                   const std::vector<Eigen::Vector3d>& points, double aspect, double margin) {
+  FittedView v;
+  v.azimuth_deg = azimuth_deg;
+  v.elevation_deg = elevation_deg;
+  if (points.empty()) return v;
+  Camera c = Oriented(azimuth_deg, elevation_deg, Eigen::Vector3d::Zero(), 1);
+  c.projection = Projection::kOrthographic;
+  FitToPoints(&c, points, aspect, margin);
+  v.centre = c.target;
+  v.height = c.ortho_height;
   const Eigen::Vector3d forward = (c.target - c.eye).normalized();
-  const Eigen::Vector3d right = forward.cross(c.up).normalized();
-  const Eigen::Vector3d up = right.cross(forward);
-  double view_height;
-  if (c.projection == Projection::kPerspective) {
-    const double distance = (c.target - c.eye).norm() / request.zoom;
-    c.eye = c.target - distance * forward;
-    view_height = 2 * distance * std::tan(0.5 * c.fov_deg * kDegToRad);
+  for (const auto& p : points) v.depth = std::max(v.depth, std::abs(forward.dot(p - v.centre)));
+  return v;
+}
+
+void ClipToExtent(Camera* c, const Extent& e) {
+  const Eigen::Vector3d forward = (c->target - c->eye).normalized();
+  const double d = forward.dot(e.centre - c->eye);
+  const double r = 1.05 * e.radius + 1e-3;
+  c->far_clip = d + r;
+  // Perspective depth precision wants near as far out as possible.
+  c->near_clip = std::max(d - r, c->far_clip * 1e-4);
+}
+
+Camera MakeCamera(const FittedView& v, double zoom, const Eigen::Vector2d& pan, const Lens& lens,
+                  const Extent& extent) {
+  CRASHREEL_ASSERT(zoom > 0);
+  const double height = v.height / zoom;
+  double distance;
+  Camera c;
+  if (lens.perspective) {
+    // The fitted height is met at the front of the points, so the nearest ones stay in view.
+    distance = v.depth + 0.5 * height / std::tan(0.5 * lens.fov_deg * kDegToRad);
+    c = Oriented(v.azimuth_deg, v.elevation_deg, v.centre, distance);
+    c.projection = Projection::kPerspective;
+    c.fov_deg = lens.fov_deg;
   } else {
-    c.ortho_height /= request.zoom;
-    view_height = c.ortho_height;
+    distance = 2 * extent.radius + 1;
+    c = Oriented(v.azimuth_deg, v.elevation_deg, v.centre, distance);
+    c.projection = Projection::kOrthographic;
+    c.ortho_height = height;
   }
-  const Eigen::Vector3d shift = view_height * (request.pan.x() * right + request.pan.y() * up);
+  const Eigen::Vector3d shift = height * (pan.x() * CameraRight(c) + pan.y() * CameraUp(c));
   c.target += shift;
   c.eye += shift;
-  if (!bounds.isEmpty()) FitClipPlanes(&c, bounds);
+  ClipToExtent(&c, extent);
   return c;
 }
 

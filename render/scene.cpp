@@ -1,7 +1,9 @@
 #include "render/scene.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <map>
 
 #include "sim/kinematics/error.hpp"
 
@@ -69,14 +71,19 @@ DrawList BuildDrawList(const Model& model, double t, Frame frame, const Camera& 
   list.style = style;
   list.items.reserve(model.bodies.size());
   for (const Body& body : model.bodies) {
-    list.items.push_back(
-        {body.mesh, model.BodyPose(body, t, frame).Matrix().cast<float>(), body.color});
+    // Hidden-line edges are darkened so light colours stay visible on background-filled faces.
+    const Eigen::Vector3f line_color = body.decoration || style.mode != Mode::kHiddenLine
+                                           ? body.color
+                                           : Eigen::Vector3f(0.7f * body.color);
+    list.items.push_back({body.mesh, model.BodyPose(body, t, frame).Matrix().cast<float>(),
+                          body.color, line_color, body.decoration});
   }
   return list;
 }
 
-Eigen::AlignedBox3d AnimationBounds(const Model& model, const std::vector<Mesh>& meshes,
-                                    TimeRange range, Frame frame, int samples) {
+std::vector<Eigen::Vector3d> FramingPoints(const Model& model, const std::vector<Mesh>& meshes,
+                                           TimeRange range, Frame frame, int samples) {
+  CRASHREEL_ASSERT(samples >= 1);
   std::vector<double> times;
   for (int i = 0; i < samples; ++i)
     times.push_back(range.start + (range.end - range.start) * i / std::max(1, samples - 1));
@@ -90,25 +97,37 @@ Eigen::AlignedBox3d AnimationBounds(const Model& model, const std::vector<Mesh>&
   std::sort(times.begin(), times.end());
   times.erase(std::unique(times.begin(), times.end()), times.end());
   // Keep the cost bounded on long, finely sampled runs.
-  if (times.size() > 2000) {
+  if (times.size() > static_cast<std::size_t>(2 * samples)) {
     std::vector<double> thinned;
-    const double step = static_cast<double>(times.size() - 1) / 1999;
-    for (int i = 0; i < 2000; ++i) thinned.push_back(times[static_cast<std::size_t>(i * step)]);
+    const double step = static_cast<double>(times.size() - 1) / (2 * samples - 1);
+    for (int i = 0; i < 2 * samples; ++i)
+      thinned.push_back(times[static_cast<std::size_t>(std::lround(i * step))]);
     times.swap(thinned);
   }
 
-  Eigen::AlignedBox3d box;
+  std::vector<Eigen::Vector3d> points;
+  std::map<std::size_t, std::vector<Eigen::Vector3d>> support;
   for (const Body& body : model.bodies) {
-    const std::vector<Eigen::Vector3d> hull = SupportPoints(meshes.at(body.mesh));
+    if (body.decoration) continue;
+    auto [it, inserted] = support.try_emplace(body.mesh);
+    if (inserted) it->second = SupportPoints(meshes.at(body.mesh));
+    const std::vector<Eigen::Vector3d>& hull = it->second;
     if (hull.empty()) continue;
     const bool moves = body.anchor == Anchor::kSegment ||
                        (model.sled && (body.anchor == Anchor::kSled) == (frame == Frame::kGround));
     const std::size_t n = moves ? times.size() : 1;
     for (std::size_t i = 0; i < n; ++i) {
       const Pose x = model.BodyPose(body, times[i], frame);
-      for (const Eigen::Vector3d& r : hull) box.extend(x * r);
+      for (const Eigen::Vector3d& r : hull) points.push_back(x * r);
     }
   }
+  return points;
+}
+
+Eigen::AlignedBox3d AnimationBounds(const Model& model, const std::vector<Mesh>& meshes,
+                                    TimeRange range, Frame frame, int samples) {
+  Eigen::AlignedBox3d box;
+  for (const auto& p : FramingPoints(model, meshes, range, frame, samples)) box.extend(p);
   return box;
 }
 

@@ -30,6 +30,8 @@ struct Body {
   std::string segment;  ///< for kSegment: the pose-track segment that moves it
   Pose offset;          ///< X_AnchorGeometry: geometry frame in the segment/sled/ground frame
   Eigen::Vector3f color{0.8f, 0.8f, 0.8f};
+  /// Grid lines and other aids: drawn in their own colour in every mode, left out of framing.
+  bool decoration = false;
 };
 
 /// Bodies plus the motion that drives them. Occupant poses are in the sled frame; the sled
@@ -50,8 +52,10 @@ struct Style {
 
 struct DrawItem {
   std::size_t mesh = 0;
-  Eigen::Matrix4f model;  ///< geometry -> camera frame (metres)
-  Eigen::Vector3f color;
+  Eigen::Matrix4f model;       ///< geometry -> camera frame (metres)
+  Eigen::Vector3f color;       ///< surfaces, and lines in wireframe
+  Eigen::Vector3f line_color;  ///< edges in hidden-line mode and free lines
+  bool decoration = false;     ///< lines only, in every mode
 };
 
 struct DrawList {
@@ -63,8 +67,14 @@ struct DrawList {
 DrawList BuildDrawList(const Model& model, double t, Frame frame, const Camera& camera,
                        const Style& style);
 
-/// Bounds of every body over `samples` instants spread over `range` (and every pose sample in
-/// it), in the given frame: what the framing must keep in view for the whole animation.
+/// Points that bound every (non-decoration) body over `range`: each mesh's outermost vertices
+/// in 98 directions, placed at up to `samples` instants (evenly spread, plus the tracks' own
+/// samples, thinned to `samples`) in the given frame. Framing fits these, so a rotated long
+/// segment does not inflate the view as its bounding box would.
+std::vector<Eigen::Vector3d> FramingPoints(const Model& model, const std::vector<Mesh>& meshes,
+                                           TimeRange range, Frame frame, int samples = 200);
+
+/// The axis-aligned bounds of FramingPoints(): what the animation covers.
 Eigen::AlignedBox3d AnimationBounds(const Model& model, const std::vector<Mesh>& meshes,
                                     TimeRange range, Frame frame, int samples = 200);
 

@@ -276,7 +276,7 @@ void Renderer::Draw(const DrawList& list, Image* out) {
     glUniform1i(m.s_unlit, unlit ? 1 : 0);
     for (const DrawItem& item : list.items) {
       const GpuMesh& g = m.meshes.at(item.mesh);
-      if (g.corners == 0) continue;
+      if (g.corners == 0 || item.decoration) continue;
       const Eigen::Matrix4f mv = view * item.model;
       const Eigen::Matrix4f mvp = projection * mv;
       const Eigen::Matrix3f normal = mv.topLeftCorner<3, 3>();  // rigid: rotation only
@@ -293,8 +293,9 @@ void Renderer::Draw(const DrawList& list, Image* out) {
     glUseProgram(m.line_program);
     for (const DrawItem& item : list.items) {
       const GpuMesh& g = m.meshes.at(item.mesh);
-      const GLsizei first = with_edges ? 0 : g.edge_count;
-      const GLsizei count = (with_edges ? g.edge_count : 0) + g.line_count;
+      const bool edges = with_edges || item.decoration;
+      const GLsizei first = edges ? 0 : g.edge_count;
+      const GLsizei count = (edges ? g.edge_count : 0) + g.line_count;
       if (count == 0) continue;
       const Eigen::Matrix4f mvp = projection * view * item.model;
       glUniformMatrix4fv(m.l_mvp, 1, GL_FALSE, mvp.data());

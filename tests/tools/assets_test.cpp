@@ -18,7 +18,7 @@
 #include "sim/kinematics/units.hpp"
 #include "tests/image_support.hpp"
 #include "tests/test_support.hpp"
-#include "tools/crashreel/scene_setup.hpp"
+#include "tools/crashreel/render_setup.hpp"
 
 namespace crashreel {
 namespace {
@@ -91,10 +91,11 @@ TEST(Assets, DxfOccupantRendersLikeObjOccupant) {
   };
   auto render = [](const fs::path& file) {
     const cli::LoadedScene s = cli::LoadSceneFiles(file);
+    const cli::RenderSetup setup = cli::PrepareRender(s);
     render::Renderer r({s.spec.output.width, s.spec.output.height, true});
-    for (const Mesh& m : s.meshes) r.AddMesh(m);
+    for (const Mesh& m : setup.meshes) r.AddMesh(m);
     Image image;
-    r.Draw(render::BuildDrawList(s.model, 0, s.frame(), s.Camera(), s.style()), &image);
+    r.Draw(setup.At(0), &image);
     return image;
   };
   const Image obj = render(scene("occupant")), dxf = render(scene("occupant-dxf"));

@@ -17,6 +17,7 @@
 #include "io/video.hpp"
 #include "render/renderer.hpp"
 #include "sim/kinematics/error.hpp"
+#include "tools/crashreel/render_setup.hpp"
 #include "tools/crashreel/scene_setup.hpp"
 
 namespace crashreel::cli {
@@ -47,11 +48,13 @@ constexpr const char* kUsage =
 struct Flag {
   std::string_view name;
   bool takes_value;
+  bool repeats = false;  ///< may be given several times (--time 0.05 --time 0.1)
 };
 
 struct Arguments {
   std::vector<std::string> positional;
   std::map<std::string, std::string> values;
+  std::map<std::string, std::vector<std::string>> repeated;
   std::set<std::string> switches;
 
   const std::string* Value(const std::string& name) const {
@@ -62,10 +65,11 @@ struct Arguments {
 };
 
 const std::vector<Flag> kOverrideFlags = {
-    {"--size", true},     {"--fps", true},     {"--slowdown", true},  {"--crf", true},
-    {"--preset", true},   {"--mode", true},    {"--ref", true},       {"--camera", true},
-    {"--zoom", true},     {"--azimuth", true}, {"--elevation", true}, {"--no-grid", false},
-    {"--no-time", false}, {"--no-aa", false}};
+    {"--size", true},          {"--fps", true},     {"--slowdown", true},  {"--crf", true},
+    {"--preset", true},        {"--mode", true},    {"--ref", true},       {"--camera", true},
+    {"--zoom", true},          {"--azimuth", true}, {"--elevation", true}, {"--no-grid", false},
+    {"--no-time", false},      {"--no-aa", false},  {"--seat2", false},    {"--row-pitch", true},
+    {"--camera-script", true}, {"--speed", true},   {"--title", true}};
 
 Arguments Parse(const std::string& command, const std::vector<std::string>& args,
                 std::vector<Flag> flags) {
@@ -102,8 +106,10 @@ Arguments Parse(const std::string& command, const std::vector<std::string>& args
       if (i + 1 >= args.size()) throw UsageError("option " + arg + " needs a value");
       value = args[++i];
     }
-    if (out.values.count(arg)) throw UsageError("option " + arg + " is given twice");
+    if (out.values.count(arg) && !flag->repeats)
+      throw UsageError("option " + arg + " is given twice");
     out.values[arg] = value;
+    out.repeated[arg].push_back(value);
   }
   return out;
 }
@@ -149,7 +155,26 @@ E ParseChoice(const std::string& flag, const std::string& text,
   throw UsageError(OneOfMessage(flag, text, names));
 }
 
-void ApplyOverrides(const Arguments& a, SceneSpec* spec) {
+std::filesystem::path AssetDir() {
+  if (const char* env = std::getenv("CRASHREEL_ASSETS"); env && *env) return env;
+  return CRASHREEL_ASSET_DIR;
+}
+
+// A camera script by path, or by the name of one shipped in assets/cameras/.
+std::filesystem::path CameraScriptPath(const std::string& name) {
+  std::error_code ec;
+  if (std::filesystem::exists(name, ec)) return name;
+  const auto shipped = AssetDir() / "cameras" / (name + ".yaml");
+  if (name.find('/') == std::string::npos && std::filesystem::exists(shipped, ec)) return shipped;
+  std::string known;
+  for (const auto& entry : std::filesystem::directory_iterator(AssetDir() / "cameras", ec))
+    known += (known.empty() ? "" : ", ") + entry.path().stem().string();
+  throw UsageError("--camera-script " + name + ": no such file, nor a shipped camera (" + known +
+                   ")");
+}
+
+void ApplyOverrides(const Arguments& a, LoadedScene* scene) {
+  SceneSpec* spec = &scene->spec;
   if (const auto* v = a.Value("--size")) {
     const auto x = v->find('x');
     if (x == std::string::npos)
@@ -170,7 +195,7 @@ void ApplyOverrides(const Arguments& a, SceneSpec* spec) {
   if (const auto* v = a.Value("--ref"))
     spec->view.ref = ParseChoice<RefFrame>(
         "--ref", *v, {{"sled", RefFrame::kSled}, {"ground", RefFrame::kGround}});
-  if (const auto* v = a.Value("--camera")) {
+  if (const auto* v = a.Value("--camera"); v && !a.Value("--camera-script")) {
     const auto& names = CameraPresetNames();
     const std::vector<std::string_view> views(names.begin(), names.end());
     if (!IsOneOf(*v, views)) throw UsageError(OneOfMessage("--camera", *v, views));
@@ -194,6 +219,25 @@ void ApplyOverrides(const Arguments& a, SceneSpec* spec) {
   if (a.Has("--no-grid")) spec->view.grid = false;
   if (a.Has("--no-time")) spec->overlay.time = false;
   if (a.Has("--no-aa")) spec->output.antialias = false;
+  if (const auto* v = a.Value("--title")) spec->overlay.title = *v;
+  if (a.Has("--seat2") || a.Value("--row-pitch")) {
+    if (!spec->seat2) spec->seat2 = Seat2Spec{};
+    if (const auto* v = a.Value("--row-pitch"))
+      spec->seat2->row_pitch = ParsePositive("--row-pitch", *v) * spec->metres_per_unit;
+  }
+  if (const auto* v = a.Value("--camera-script")) {
+    if (a.Value("--camera")) throw UsageError("give --camera or --camera-script, not both");
+    spec->camera = LoadCameraScript(CameraScriptPath(*v), spec->metres_per_unit);
+  }
+  if (const auto* v = a.Value("--speed")) {
+    // The seed's speed dial: the delay between pictures (pose samples) in hundredths of a
+    // second of the movie.
+    if (a.Value("--slowdown")) throw UsageError("give --slowdown or --speed, not both");
+    const double delay = ParsePositive("--speed", *v) / 100;
+    const double interval = scene->SampleInterval();
+    if (!(interval > 0)) throw UsageError("--speed needs a pose track with more than one sample");
+    spec->output.slowdown = delay / interval;
+  }
 }
 
 std::string Scene(const Arguments& a, const std::string& command) {
@@ -216,25 +260,18 @@ std::string FormatTime(double t) {
   return buffer;
 }
 
-// Renders chosen instants of a loaded scene; one GL context for all of them.
+// Renders chosen instants of a prepared scene; one GL context for all of them.
 class FrameRenderer {
  public:
-  explicit FrameRenderer(const LoadedScene& scene)
-      : scene_(scene),
-        renderer_({scene.spec.output.width, scene.spec.output.height, scene.spec.output.antialias}),
-        camera_(scene.Camera()),
-        style_(scene.style()) {
-    for (const Mesh& mesh : scene.meshes) renderer_.AddMesh(mesh);
+  FrameRenderer(const RenderSetup& setup, const OutputSpec& output)
+      : setup_(setup), renderer_({output.width, output.height, output.antialias}) {
+    for (const Mesh& mesh : setup.meshes) renderer_.AddMesh(mesh);
   }
-  void Draw(double t, Image* out) {
-    renderer_.Draw(render::BuildDrawList(scene_.model, t, scene_.frame(), camera_, style_), out);
-  }
+  void Draw(double t, Image* out) { renderer_.Draw(setup_.At(t), out); }
 
  private:
-  const LoadedScene& scene_;
+  const RenderSetup& setup_;
   render::Renderer renderer_;
-  render::Camera camera_;
-  render::Style style_;
 };
 
 void CheckPngName(const std::filesystem::path& out) {
@@ -242,43 +279,92 @@ void CheckPngName(const std::filesystem::path& out) {
     throw UsageError(out.string() + ": a still is a PNG; name it *.png");
 }
 
-int Still(const Arguments& a, std::ostream& out) {
-  LoadedScene scene = LoadSceneFiles(Scene(a, "still"));
-  ApplyOverrides(a, &scene.spec);
-  const std::filesystem::path output = RequiredOutput(a, "still");
-  CheckPngName(output);
-  RequireOutputFolder(output);
-  const Timeline timeline = scene.timeline();
-  double t = 0;
-  if (a.Value("--time") && a.Value("--frame")) throw UsageError("give --time or --frame, not both");
-  if (const auto* v = a.Value("--time")) {
-    t = ParseSeconds("--time", *v);
-    // Half a nanosecond of slack absorbs decimal input of an end time.
-    if (t < scene.range.start - 5e-10 || t > scene.range.end + 5e-10)
-      throw UsageError("--time " + *v + " is outside the run (" + FormatTime(scene.range.start) +
-                       " .. " + FormatTime(scene.range.end) + " s)");
-    t = std::clamp(t, scene.range.start, scene.range.end);
-  } else if (const auto* f = a.Value("--frame")) {
-    const std::int64_t n = timeline.FrameCount();
-    const auto k = ParseDouble(*f);
-    if (!k || *k != std::floor(*k) || *k < 0 || *k >= static_cast<double>(n))
-      throw UsageError("--frame " + *f + " is not a frame of the movie (0 .. " +
-                       std::to_string(n - 1) + " at " + std::to_string(scene.spec.output.fps) +
-                       " fps, slowdown " + FormatTime(scene.spec.output.slowdown) + ")");
-    t = timeline.TimeOf(static_cast<std::int64_t>(*k));
-  } else {
-    throw UsageError("'still' needs --time T (seconds) or --frame N");
+// Replaces {t} (seconds, 3 decimals) and {frame} (5 digits) in an output name.
+std::string Expand(const std::string& pattern, double t, std::int64_t frame) {
+  std::string out;
+  for (std::size_t i = 0; i < pattern.size();) {
+    if (pattern.compare(i, 3, "{t}") == 0) {
+      out += FormatTime(t);
+      i += 3;
+    } else if (pattern.compare(i, 7, "{frame}") == 0) {
+      char buffer[24];
+      std::snprintf(buffer, sizeof buffer, "%05lld", static_cast<long long>(frame));
+      out += buffer;
+      i += 7;
+    } else {
+      out += pattern[i++];
+    }
   }
-  FrameRenderer renderer(scene);
-  Image image;
-  renderer.Draw(t, &image);
-  WritePng(output, image);
-  out << output.string() << "  t = " << FormatTime(t) << " s\n";
+  return out;
+}
+
+LoadedScene LoadWithOverrides(const Arguments& a, const std::string& command) {
+  LoadedScene scene = LoadSceneFiles(Scene(a, command));
+  ApplyOverrides(a, &scene);
+  return scene;
+}
+
+int Still(const Arguments& a, std::ostream& out) {
+  const LoadedScene scene = LoadWithOverrides(a, "still");
+  const std::string output = RequiredOutput(a, "still");
+  const Timeline timeline = scene.timeline();
+  const std::int64_t n = timeline.FrameCount();
+  struct Shot {
+    double t;
+    std::int64_t frame;  // -1 when asked by time
+  };
+  std::vector<Shot> shots;
+  if (const auto it = a.repeated.find("--time"); it != a.repeated.end()) {
+    for (const std::string& v : it->second) {
+      const double t = ParseSeconds("--time", v);
+      // Half a nanosecond of slack absorbs decimal input of an end time.
+      if (t < scene.range.start - 5e-10 || t > scene.range.end + 5e-10)
+        throw UsageError("--time " + v + " is outside the run (" + FormatTime(scene.range.start) +
+                         " .. " + FormatTime(scene.range.end) + " s)");
+      shots.push_back({std::clamp(t, scene.range.start, scene.range.end), -1});
+    }
+  }
+  if (const auto it = a.repeated.find("--frame"); it != a.repeated.end()) {
+    for (const std::string& f : it->second) {
+      const auto k = ParseDouble(f);
+      if (!k || *k != std::floor(*k) || *k < 0 || *k >= static_cast<double>(n))
+        throw UsageError("--frame " + f + " is not a frame of the movie (0 .. " +
+                         std::to_string(n - 1) + " at " + std::to_string(scene.spec.output.fps) +
+                         " fps, slowdown " + FormatTime(scene.spec.output.slowdown) + ")");
+      const auto frame = static_cast<std::int64_t>(*k);
+      shots.push_back({timeline.TimeOf(frame), frame});
+    }
+  }
+  if (shots.empty()) throw UsageError("'still' needs --time T (seconds) or --frame N");
+  const bool placeholder =
+      output.find("{t}") != std::string::npos || output.find("{frame}") != std::string::npos;
+  if (shots.size() > 1 && !placeholder)
+    throw UsageError(
+        "several stills need {t} or {frame} in the output name, e.g. -o still_{t}.png");
+  // Check every name before rendering anything.
+  std::vector<std::filesystem::path> paths;
+  for (const Shot& shot : shots) {
+    const std::int64_t frame =
+        shot.frame >= 0 ? shot.frame
+                        : static_cast<std::int64_t>(std::llround(
+                              (shot.t - timeline.start) * timeline.frames_per_second_of_sim));
+    paths.push_back(Expand(output, shot.t, frame));
+    CheckPngName(paths.back());
+    RequireOutputFolder(paths.back());
+  }
+  const RenderSetup setup = PrepareRender(scene);
+  FrameRenderer renderer(setup, scene.spec.output);
+  for (std::size_t i = 0; i < shots.size(); ++i) {
+    Image image;
+    renderer.Draw(shots[i].t, &image);
+    WritePng(paths[i], image);
+    out << paths[i].string() << "  t = " << FormatTime(shots[i].t) << " s\n";
+  }
   return 0;
 }
 
-void RenderMovie(const LoadedScene& scene, const Timeline& timeline, const std::string& output,
-                 std::ostream& out, bool progress) {
+void RenderMovie(const LoadedScene& scene, const RenderSetup& setup, const Timeline& timeline,
+                 const std::string& output, std::ostream& out, bool progress) {
   VideoSettings settings;
   settings.width = scene.spec.output.width;
   settings.height = scene.spec.output.height;
@@ -286,7 +372,7 @@ void RenderMovie(const LoadedScene& scene, const Timeline& timeline, const std::
   settings.crf = scene.spec.output.crf;
   settings.preset = scene.spec.output.preset;
   auto sink = OpenFrameSink(output, settings);
-  FrameRenderer renderer(scene);
+  FrameRenderer renderer(setup, scene.spec.output);
   const std::int64_t n = timeline.FrameCount();
   const auto started = std::chrono::steady_clock::now();
   for (std::int64_t k = 0; k < n; ++k) {
@@ -311,8 +397,7 @@ void RenderMovie(const LoadedScene& scene, const Timeline& timeline, const std::
 }
 
 int Render(const Arguments& a, std::ostream& out) {
-  LoadedScene scene = LoadSceneFiles(Scene(a, "render"));
-  ApplyOverrides(a, &scene.spec);
+  const LoadedScene scene = LoadWithOverrides(a, "render");
   const std::string output = RequiredOutput(a, "render");
   Timeline timeline = scene.timeline();
   auto window = [&](const char* flag, double* bound) {
@@ -328,7 +413,8 @@ int Render(const Arguments& a, std::ostream& out) {
   window("--from", &timeline.start);
   window("--to", &timeline.end);
   if (timeline.end < timeline.start) throw UsageError("--to is before --from");
-  RenderMovie(scene, timeline, output, out, ::isatty(2) != 0);
+  const RenderSetup setup = PrepareRender(scene);
+  RenderMovie(scene, setup, timeline, output, out, ::isatty(2) != 0);
   return 0;
 }
 
@@ -340,8 +426,8 @@ void PrintBox(std::ostream& out, const Eigen::AlignedBox3d& b) {
 }
 
 int Info(const Arguments& a, std::ostream& out) {
-  LoadedScene scene = LoadSceneFiles(Scene(a, "info"));
-  ApplyOverrides(a, &scene.spec);
+  const LoadedScene scene = LoadWithOverrides(a, "info");
+  const RenderSetup setup = PrepareRender(scene);
   const SceneSpec& s = scene.spec;
   out << "scene     " << s.file.string() << " (units " << s.units << ")\n";
   out << "poses     " << s.poses.string() << ": " << scene.model.poses.segments.size()
@@ -373,13 +459,30 @@ int Info(const Arguments& a, std::ostream& out) {
   for (const ObjectSpec& o : s.objects)
     out << "  " << o.name << " (" << (o.attach == Attach::kGround ? "ground" : "sled") << ") "
         << o.geometry.filename().string() << "\n";
+  if (s.seat2) {
+    char line[120];
+    std::snprintf(line, sizeof line, "seat2     a second seat row %.3f m (%g %s) ahead\n",
+                  s.seat2->row_pitch, s.seat2->row_pitch / s.metres_per_unit, s.units.c_str());
+    out << line;
+  }
   out << "geometry  " << scene.meshes.size() << " meshes, " << triangles << " triangles\n";
   static const char* kModes[] = {"shaded", "wireframe", "hidden-line"};
   out << "view      " << kModes[static_cast<int>(s.view.mode)] << ", "
-      << (s.view.ref == RefFrame::kGround ? "ground" : "sled") << " frame\n";
+      << (s.view.ref == RefFrame::kGround ? "ground" : "sled") << " frame";
+  if (setup.grid_spacing > 0) {
+    char line[80];
+    std::snprintf(line, sizeof line, ", grid every %g %s", setup.grid_spacing / s.metres_per_unit,
+                  s.units.c_str());
+    out << line;
+  }
+  out << "\n";
+  static const char* kFits[] = {"animation", "initial", "bounds"};
   out << "camera    "
       << (s.camera.Explicit() ? std::string("explicit") : "preset " + s.camera.preset) << ", "
-      << (s.camera.perspective ? "perspective" : "orthographic") << "\n";
+      << (s.camera.perspective ? "perspective" : "orthographic") << ", fit "
+      << kFits[static_cast<int>(s.camera.fit)];
+  if (!s.camera.keys.empty()) out << ", " << s.camera.keys.size() << " keys";
+  out << "\n";
   const Timeline t = scene.timeline();
   char line[200];
   std::snprintf(
@@ -388,7 +491,7 @@ int Info(const Arguments& a, std::ostream& out) {
       static_cast<long long>(t.FrameCount()), static_cast<double>(t.FrameCount()) / s.output.fps);
   out << line;
   out << "extent    ";
-  PrintBox(out, scene.Bounds());
+  PrintBox(out, setup.bounds);
   out << " (whole run, " << (s.view.ref == RefFrame::kGround ? "ground" : "sled") << " frame)\n";
   out << "warnings  " << (scene.warnings.empty() ? "none" : std::to_string(scene.warnings.size()))
       << "\n";
@@ -396,23 +499,19 @@ int Info(const Arguments& a, std::ostream& out) {
   return 0;
 }
 
-std::filesystem::path AssetDir() {
-  if (const char* env = std::getenv("CRASHREEL_ASSETS"); env && *env) return env;
-  return CRASHREEL_ASSET_DIR;
-}
-
 int Demo(const Arguments& a, std::ostream& out) {
   if (!a.positional.empty()) throw UsageError("unexpected argument '" + a.positional[0] + "'");
   const std::filesystem::path dir = a.Value("--output") ? *a.Value("--output") : "crashreel-demo";
   const auto scene_file = AssetDir() / "runs" / "provisional" / "scene.yaml";
-  LoadedScene scene = LoadSceneFiles(scene_file);
+  const LoadedScene scene = LoadSceneFiles(scene_file);
   std::error_code ec;
   std::filesystem::create_directories(dir / "stills", ec);
   if (ec) throw Error(dir.string(), 0, "cannot create the demo folder: " + ec.message());
   out << "crashreel demo: " << scene_file.string() << "\n";
   for (const auto& w : scene.warnings) out << "warning: " << w << "\n";
-  RenderMovie(scene, scene.timeline(), (dir / "movie.mp4").string(), out, ::isatty(2) != 0);
-  FrameRenderer renderer(scene);
+  const RenderSetup setup = PrepareRender(scene);
+  RenderMovie(scene, setup, scene.timeline(), (dir / "movie.mp4").string(), out, ::isatty(2) != 0);
+  FrameRenderer renderer(setup, scene.spec.output);
   const double t0 = scene.range.start, t1 = scene.range.end;
   for (double f : {0.0, 0.25, 0.5, 0.75, 1.0}) {
     const double t = t0 + f * (t1 - t0);
@@ -440,7 +539,8 @@ int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     const std::string& command = args[0];
     std::vector<Flag> flags = kOverrideFlags;
     if (command == "still") {
-      flags.insert(flags.end(), {{"--output", true}, {"--time", true}, {"--frame", true}});
+      flags.insert(flags.end(),
+                   {{"--output", true}, {"--time", true, true}, {"--frame", true, true}});
       return Still(Parse(command, args, flags), out);
     }
     if (command == "render") {

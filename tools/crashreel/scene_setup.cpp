@@ -1,5 +1,6 @@
 #include "tools/crashreel/scene_setup.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -7,7 +8,6 @@
 
 #include "io/geometry.hpp"
 #include "io/pose_csv.hpp"
-#include "render/framing.hpp"
 #include "sim/kinematics/error.hpp"
 
 namespace crashreel::cli {
@@ -52,42 +52,14 @@ Timeline LoadedScene::timeline() const {
   return {range.start, range.end, spec.output.fps * spec.output.slowdown};
 }
 
-Eigen::AlignedBox3d LoadedScene::Bounds() const {
-  return render::AnimationBounds(model, meshes, range, frame());
-}
-
-render::Camera LoadedScene::Camera() const {
-  const CameraSpec& c = spec.camera;
-  const double aspect = static_cast<double>(spec.output.width) / spec.output.height;
-  const Eigen::AlignedBox3d bounds = Bounds();
-  if (c.Explicit()) {
-    render::Camera camera;
-    camera.eye = *c.eye;
-    camera.target = *c.target;
-    camera.up = c.up.value_or(Eigen::Vector3d(0, 0, -1));
-    camera.projection =
-        c.perspective ? render::Projection::kPerspective : render::Projection::kOrthographic;
-    camera.fov_deg = c.fov_deg;
-    if (c.ortho_height) {
-      camera.ortho_height = *c.ortho_height;
-    } else if (!c.perspective) {
-      // No height given: the fitted height for this direction, eye and target kept.
-      render::Camera fitted = camera;
-      render::FitToBounds(&fitted, bounds, aspect);
-      camera.ortho_height = fitted.ortho_height;
-    }
-    render::FitClipPlanes(&camera, bounds);
-    return camera;
-  }
-  render::ViewRequest request;
-  request.preset = c.preset;
-  request.azimuth_deg = c.azimuth_deg;
-  request.elevation_deg = c.elevation_deg;
-  request.zoom = c.zoom;
-  request.pan = c.pan;
-  request.perspective = c.perspective;
-  request.fov_deg = c.fov_deg;
-  return render::FramedCamera(request, bounds, aspect);
+double LoadedScene::SampleInterval() const {
+  const SegmentTrack& track = model.poses.segments.at(model.poses.order.front());
+  std::vector<double> steps;
+  for (std::size_t i = 1; i < track.times.size(); ++i)
+    steps.push_back(track.times[i] - track.times[i - 1]);
+  if (steps.empty()) return 0;
+  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+  return steps[steps.size() / 2];
 }
 
 LoadedScene LoadSceneFiles(const std::filesystem::path& scene_path) {

@@ -43,10 +43,8 @@ struct LoadedScene {
   render::Frame frame() const;
   render::Style style() const;
   Timeline timeline() const;
-  /// Bounds over the whole run in the camera's frame.
-  Eigen::AlignedBox3d Bounds() const;
-  /// The camera, framed once for the whole animation.
-  render::Camera Camera() const;
+  /// Median interval between the pose samples of the first segment, seconds.
+  double SampleInterval() const;
 };
 
 /// Loads a scene and everything it refers to. Throws crashreel::Error naming the file and line.

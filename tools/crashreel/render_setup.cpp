@@ -1,0 +1,226 @@
+#include "tools/crashreel/render_setup.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "render/framing.hpp"
+#include "sim/kinematics/error.hpp"
+
+namespace crashreel::cli {
+namespace {
+
+// Resolves the scene's camera (base settings and keys) into keys of absolute values.
+std::vector<render::CameraKey> ResolveKeys(const CameraSpec& c, double t0) {
+  std::vector<render::CameraKey> keys;
+  render::CameraKey base;
+  base.t = t0;
+  std::string preset = c.preset;
+  double az_offset = c.azimuth_deg, el_offset = c.elevation_deg;
+  auto absolute = [&](render::CameraKey* k) {
+    double az = 0, el = 0;
+    const bool known = render::PresetAngles(preset, &az, &el);
+    CRASHREEL_ASSERT(known);
+    k->azimuth_deg = az + az_offset;
+    k->elevation_deg = std::clamp(el + el_offset, -90.0, 90.0);
+  };
+  base.zoom = c.zoom;
+  base.pan = c.pan;
+  absolute(&base);
+  if (c.Explicit()) {
+    base.explicit_eye = true;
+    base.eye = *c.eye;
+    base.target = *c.target;
+  }
+  base.up = c.up.value_or(Eigen::Vector3d(0, 0, -1));
+  base.ortho_height = c.ortho_height.value_or(0);
+  if (c.keys.empty()) return {base};
+
+  render::CameraKey previous = base;
+  for (const CameraKeySpec& spec : c.keys) {
+    render::CameraKey k = previous;
+    k.t = spec.t;
+    if (spec.preset) {
+      // A key that names a preset starts from it: its own dials only.
+      preset = *spec.preset;
+      az_offset = el_offset = 0;
+    }
+    if (spec.azimuth_deg) az_offset = *spec.azimuth_deg;
+    if (spec.elevation_deg) el_offset = *spec.elevation_deg;
+    absolute(&k);
+    if (spec.zoom) k.zoom = *spec.zoom;
+    if (spec.pan) k.pan = *spec.pan;
+    if (spec.eye) {
+      k.explicit_eye = true;
+      k.eye = *spec.eye;
+      k.target = *spec.target;
+    }
+    keys.push_back(k);
+    previous = k;
+  }
+  return keys;
+}
+
+// Round grid spacings per unit, in that unit.
+std::vector<double> Candidates(const std::string& unit) {
+  if (unit == "in") return {1, 2, 3, 6, 12, 24, 36, 60, 120, 240};
+  if (unit == "ft") return {0.25, 0.5, 1, 2, 5, 10, 20, 50};
+  if (unit == "mm") return {5, 10, 20, 25, 50, 100, 200, 250, 500, 1000, 2000, 5000};
+  if (unit == "cm") return {0.5, 1, 2, 2.5, 5, 10, 20, 25, 50, 100, 200, 500};
+  return {0.005, 0.01, 0.02, 0.025, 0.05, 0.1, 0.2, 0.25, 0.5, 1, 2, 5, 10, 20, 50};
+}
+
+void AddLine(Mesh* m, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const auto i = static_cast<std::uint32_t>(m->positions.size());
+  m->positions.push_back(a.cast<float>());
+  m->positions.push_back(b.cast<float>());
+  m->edges.push_back({i, i + 1});
+}
+
+// Grid lines on multiples of `spacing` covering [lo, hi] with a margin of one spacing.
+std::vector<double> Ticks(double lo, double hi, double spacing) {
+  std::vector<double> ticks;
+  const double first = std::floor(lo / spacing) - 1, last = std::ceil(hi / spacing) + 1;
+  for (double k = first; k <= last && ticks.size() < 400; ++k) ticks.push_back(k * spacing);
+  return ticks;
+}
+
+}  // namespace
+
+double GridSpacing(const std::string& unit, double metres_per_unit, double extent) {
+  const std::vector<double> candidates = Candidates(unit);
+  for (double c : candidates)
+    if (extent / (c * metres_per_unit) <= 24) return c * metres_per_unit;
+  return candidates.back() * metres_per_unit;
+}
+
+Mesh FloorGrid(const Eigen::AlignedBox3d& box, double z, double spacing) {
+  Mesh m;
+  const std::vector<double> xs = Ticks(box.min().x(), box.max().x(), spacing);
+  const std::vector<double> ys = Ticks(box.min().y(), box.max().y(), spacing);
+  for (double x : xs) AddLine(&m, {x, ys.front(), z}, {x, ys.back(), z});
+  for (double y : ys) AddLine(&m, {xs.front(), y, z}, {xs.back(), y, z});
+  return m;
+}
+
+Mesh BackdropGrid(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& origin,
+                  const Eigen::Vector3d& across, double spacing) {
+  Mesh m;
+  double lo = 1e300, hi = -1e300;
+  for (const auto& corner : render::Corners(box)) {
+    lo = std::min(lo, across.dot(corner));
+    hi = std::max(hi, across.dot(corner));
+  }
+  const std::vector<double> us = Ticks(lo, hi, spacing);
+  // From the floor (the box's lowest point, largest z) up; no lines below the floor.
+  std::vector<double> zs = Ticks(box.min().z(), box.max().z(), spacing);
+  zs.erase(std::remove_if(zs.begin(), zs.end(), [&](double z) { return z > box.max().z() + 1e-9; }),
+           zs.end());
+  zs.push_back(box.max().z());
+  const Eigen::Vector3d base = origin - across.dot(origin) * across;  // the plane's offset
+  auto at = [&](double u, double z) {
+    Eigen::Vector3d p = base + u * across;
+    p.z() = z;
+    return p;
+  };
+  for (double u : us) AddLine(&m, at(u, zs.front()), at(u, box.max().z()));
+  for (double z : zs) AddLine(&m, at(us.front(), z), at(us.back(), z));
+  return m;
+}
+
+render::DrawList RenderSetup::At(double t) const {
+  return render::BuildDrawList(model, t, frame, camera.front().At(t), style);
+}
+
+RenderSetup PrepareRender(const LoadedScene& scene) {
+  const SceneSpec& spec = scene.spec;
+  RenderSetup setup;
+  setup.model = scene.model;
+  setup.meshes = scene.meshes;
+  setup.frame = scene.frame();
+  setup.style = scene.style();
+
+  // The second seat row: the row's objects again, one row pitch ahead.
+  if (spec.seat2) {
+    std::vector<std::string> row;
+    for (const ObjectSpec& o : spec.objects)
+      if (o.row) row.push_back(o.name);
+    if (row.empty())  // nothing marked: the objects named seat...
+      for (const ObjectSpec& o : spec.objects)
+        if (o.name.rfind("seat", 0) == 0) row.push_back(o.name);
+    if (row.empty())
+      throw Error(spec.file.string(), 0,
+                  "seat2: no object forms the seat row (mark the seat's objects with row: true)");
+    const std::size_t n = setup.model.bodies.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      render::Body body = setup.model.bodies[i];
+      if (body.anchor == render::Anchor::kSegment ||
+          std::find(row.begin(), row.end(), body.name) == row.end())
+        continue;
+      body.name += " (row 2)";
+      body.offset =
+          Pose{Eigen::Vector3d(spec.seat2->row_pitch, 0, 0), Eigen::Quaterniond::Identity()} *
+          body.offset;
+      setup.model.bodies.push_back(body);
+    }
+  }
+
+  const double aspect = static_cast<double>(spec.output.width) / spec.output.height;
+  const std::vector<Eigen::Vector3d> animation =
+      render::FramingPoints(setup.model, setup.meshes, scene.range, setup.frame);
+  for (const auto& p : animation) setup.bounds.extend(p);
+  std::vector<Eigen::Vector3d> framing;
+  switch (spec.camera.fit) {
+    case CameraFit::kAnimation:
+      framing = animation;
+      break;
+    case CameraFit::kInitial:
+      framing = render::FramingPoints(setup.model, setup.meshes,
+                                      {scene.range.start, scene.range.start}, setup.frame, 1);
+      break;
+    case CameraFit::kBounds:
+      framing = render::Corners(spec.camera.bounds);
+      break;
+  }
+  const std::vector<render::CameraKey> keys = ResolveKeys(spec.camera, scene.range.start);
+  setup.camera.emplace_back(keys, render::Lens{spec.camera.perspective, spec.camera.fov_deg},
+                            framing, aspect);
+
+  if (spec.view.grid && !setup.bounds.isEmpty()) {
+    const Eigen::AlignedBox3d& b = setup.bounds;
+    const double extent = std::max(b.sizes().x(), b.sizes().y());
+    setup.grid_spacing = spec.view.grid_spacing.value_or(
+        GridSpacing(spec.units, spec.metres_per_unit, std::max(extent, 1e-3)));
+    // Unobtrusive: a little darker (or lighter) than the background.
+    const Eigen::Vector3f bg = setup.style.background;
+    const float luminance = 0.2126f * bg.x() + 0.7152f * bg.y() + 0.0722f * bg.z();
+    const Eigen::Vector3f ink =
+        luminance > 0.5f ? Eigen::Vector3f::Zero() : Eigen::Vector3f::Ones();
+    const Eigen::Vector3f color = 0.8f * bg + 0.2f * ink;
+    const render::Anchor anchor =
+        setup.frame == render::Frame::kGround ? render::Anchor::kGround : render::Anchor::kSled;
+    auto add = [&](Mesh mesh, const std::string& name) {
+      if (mesh.edges.empty()) return;
+      setup.meshes.push_back(std::move(mesh));
+      render::Body body{name, setup.meshes.size() - 1, anchor, "", {}, color, true};
+      setup.model.bodies.insert(setup.model.bodies.begin(), body);
+    };
+    // On the floor: z = 0 of the frame when something reaches down to it (the assets' floor
+    // top), else the lowest point the animation covers (z is down); a hair above, so a floor
+    // surface there does not hide it.
+    const double floor_z = spec.view.grid_z.value_or(std::min(b.max().z(), 0.0)) - 5e-4;
+    add(FloorGrid(b, floor_z, setup.grid_spacing), "grid");
+    // Looking about horizontally, a floor grid is seen edge-on: a vertical grid behind the
+    // scene shows the excursions instead. Only for a camera that does not move.
+    const render::CameraKey& k = keys.front();
+    if (keys.size() == 1 && !k.explicit_eye && std::abs(k.elevation_deg) < 30) {
+      const Eigen::Vector3d to_eye = render::EyeDirection(k.azimuth_deg, 0);
+      const Eigen::Vector3d across = Eigen::Vector3d(-to_eye.y(), to_eye.x(), 0).normalized();
+      double far = 1e300;
+      for (const auto& corner : render::Corners(b)) far = std::min(far, to_eye.dot(corner));
+      add(BackdropGrid(b, far * to_eye, across, setup.grid_spacing), "backdrop grid");
+    }
+  }
+  return setup;
+}
+
+}  // namespace crashreel::cli

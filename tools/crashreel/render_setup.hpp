@@ -1,0 +1,44 @@
+#pragma once
+/// @file
+/// Everything one render needs that is derived once from a loaded scene (after the command
+/// line's overrides): the model with the second seat row and the grid added, the camera path
+/// fitted once, the style, the overlay settings.
+
+#include <string>
+#include <vector>
+
+#include "render/camera_path.hpp"
+#include "render/scene.hpp"
+#include "tools/crashreel/scene_setup.hpp"
+
+namespace crashreel::cli {
+
+struct RenderSetup {
+  render::Model model;
+  std::vector<Mesh> meshes;
+  render::Frame frame = render::Frame::kSled;
+  render::Style style;
+  std::vector<render::CameraPath> camera;  ///< exactly one; a vector for late construction
+  Eigen::AlignedBox3d bounds;              ///< what the animation covers in `frame`
+  double grid_spacing = 0;                 ///< metres, 0 without a grid
+
+  render::DrawList At(double t) const;
+};
+
+/// The grid spacing for a scene unit and the extent to cover: a round number of scene units
+/// giving at most about 24 lines across `extent` (metres).
+double GridSpacing(const std::string& unit, double metres_per_unit, double extent);
+
+/// A grid of lines (a lines-only mesh) in the horizontal plane z = `z` covering `box`'s
+/// footprint, lines on multiples of `spacing`.
+Mesh FloorGrid(const Eigen::AlignedBox3d& box, double z, double spacing);
+
+/// A vertical grid in the plane through `origin` spanned by the horizontal unit vector `across`
+/// and the vertical, covering `box`.
+Mesh BackdropGrid(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& origin,
+                  const Eigen::Vector3d& across, double spacing);
+
+/// Throws crashreel::Error naming the scene file and line for a camera the keys cannot make.
+RenderSetup PrepareRender(const LoadedScene& scene);
+
+}  // namespace crashreel::cli
