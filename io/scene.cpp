@@ -194,7 +194,16 @@ CameraKeySpec ParseCameraKey(const Reader& r, const YAML::Node& item, double uni
             {"t", "preset", "zoom", "azimuth_deg", "elevation_deg", "pan", "eye", "target"},
             [&](const std::string& k, const YAML::Node& v) {
               if (k == "t") {
-                key.t = r.Number(v, "t");
+                if (v.IsScalar() && !v.Scalar().empty() && v.Scalar().back() == '%') {
+                  const auto percent = ParseDouble(v.Scalar().substr(0, v.Scalar().size() - 1));
+                  if (!percent || *percent < 0 || *percent > 100)
+                    r.Fail(v, "t must be seconds or a percentage of the run from 0% to 100%, got '" +
+                                  v.Scalar() + "'");
+                  key.t = *percent / 100;
+                  key.t_is_fraction = true;
+                } else {
+                  key.t = r.Number(v, "t");
+                }
                 have_t = true;
               } else if (k == "preset") {
                 key.preset = r.String(v, "preset");
@@ -217,6 +226,8 @@ CameraKeySpec ParseCameraKey(const Reader& r, const YAML::Node& item, double uni
               }
             });
   if (!have_t) r.Fail(item, "camera key without t (its simulation time, seconds)");
+  if (!before.empty() && before.back().t_is_fraction != key.t_is_fraction)
+    r.Fail(item, "camera keys give t all in seconds or all as percentages, not both");
   if (!before.empty() && !(key.t > before.back().t))
     r.Fail(item, "camera keys must have increasing t: " + item["t"].Scalar() +
                      " does not follow line " + std::to_string(before.back().line));

@@ -10,7 +10,8 @@ namespace crashreel::cli {
 namespace {
 
 // Resolves the scene's camera (base settings and keys) into keys of absolute values.
-std::vector<render::CameraKey> ResolveKeys(const CameraSpec& c, double t0) {
+std::vector<render::CameraKey> ResolveKeys(const CameraSpec& c, TimeRange run) {
+  const double t0 = run.start;
   std::vector<render::CameraKey> keys;
   render::CameraKey base;
   base.t = t0;
@@ -38,7 +39,11 @@ std::vector<render::CameraKey> ResolveKeys(const CameraSpec& c, double t0) {
   render::CameraKey previous = base;
   for (const CameraKeySpec& spec : c.keys) {
     render::CameraKey k = previous;
-    k.t = spec.t;
+    k.t = spec.t_is_fraction ? run.start + spec.t * (run.end - run.start) : spec.t;
+    if (&spec != &c.keys.front() && !(k.t > previous.t))
+      throw Error(c.file.string(), spec.line,
+                  "camera keys must be at increasing times; this one falls at " +
+                      std::to_string(k.t) + " s, not after the key before");
     if (spec.preset) {
       // A key that names a preset starts from it: its own dials only.
       preset = *spec.preset;
@@ -181,7 +186,7 @@ RenderSetup PrepareRender(const LoadedScene& scene) {
       framing = render::Corners(spec.camera.bounds);
       break;
   }
-  const std::vector<render::CameraKey> keys = ResolveKeys(spec.camera, scene.range.start);
+  const std::vector<render::CameraKey> keys = ResolveKeys(spec.camera, scene.range);
   setup.camera.emplace_back(keys, render::Lens{spec.camera.perspective, spec.camera.fov_deg},
                             framing, aspect);
 
