@@ -34,7 +34,8 @@ crashreel_test_suite(io_tests SOURCES ${io_tests} LIBS crashreel_io PkgConfig::L
 
 file(GLOB render_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*_test.cpp)
 list(FILTER render_tests EXCLUDE REGEX "_gl_test\\.cpp$")
-crashreel_test_suite(render_tests SOURCES ${render_tests} LIBS crashreel_render)
+# Golden images are read and written as PNG through io (tests may link both peers).
+crashreel_test_suite(render_tests IMAGES SOURCES ${render_tests} LIBS crashreel_render crashreel_io)
 
 # GL tests read golden images and geometry through io, so they link both peers.
 file(GLOB render_gl_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/*_gl_test.cpp)
