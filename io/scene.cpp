@@ -43,8 +43,11 @@ class Reader {
                const std::function<void(const std::string&, const YAML::Node&)>& handle) const {
     if (!map.IsMap()) Fail(map, std::string(where) + " must be a map of keys");
     const std::vector<std::string_view> keys(allowed);
+    std::map<std::string, int> seen;  // YAML forbids repeated keys; yaml-cpp keeps both
     for (const auto& entry : map) {
       const std::string key = entry.first.as<std::string>();
+      if (const auto [it, inserted] = seen.try_emplace(key, Line(entry.first)); !inserted)
+        Fail(entry.first, "key '" + key + "' repeats line " + std::to_string(it->second));
       if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
         std::string message = "unknown key '" + key + "' in " + std::string(where);
         if (const auto near = NearestWord(key, keys))
@@ -197,8 +200,9 @@ CameraKeySpec ParseCameraKey(const Reader& r, const YAML::Node& item, double uni
                 if (v.IsScalar() && !v.Scalar().empty() && v.Scalar().back() == '%') {
                   const auto percent = ParseDouble(v.Scalar().substr(0, v.Scalar().size() - 1));
                   if (!percent || *percent < 0 || *percent > 100)
-                    r.Fail(v, "t must be seconds or a percentage of the run from 0% to 100%, got '" +
-                                  v.Scalar() + "'");
+                    r.Fail(v,
+                           "t must be seconds or a percentage of the run from 0% to 100%, got '" +
+                               v.Scalar() + "'");
                   key.t = *percent / 100;
                   key.t_is_fraction = true;
                 } else {
@@ -281,7 +285,7 @@ CameraSpec ParseCamera(const Reader& r, const YAML::Node& camera, double unit,
                     {{"animation", CameraFit::kAnimation}, {"initial", CameraFit::kInitial}});
                 if (c.fit != CameraFit::kBounds) c.fit = fit;
               } else if (k == "bounds") {
-                if (!v.IsSequence() || v.size() != 2)
+                if (!v.IsSequence() || v.size() != 2 || !v[0].IsSequence() || !v[1].IsSequence())
                   r.Fail(v, w + "bounds must be [[x, y, z], [x, y, z]] (two opposite corners)");
                 const Eigen::Vector3d a = r.Vector<3>(v[0], w + "bounds") * unit;
                 const Eigen::Vector3d b = r.Vector<3>(v[1], w + "bounds") * unit;

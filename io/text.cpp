@@ -78,8 +78,10 @@ std::optional<std::string> NearestWord(std::string_view word,
   std::optional<std::string> best;
   std::size_t best_distance = 0;
   for (const auto candidate : candidates) {
-    // A word that is the start of a known one ("azimuth" for "azimuth_deg") is a likely slip.
+    // A word that starts or ends a known one ("azimuth" for "azimuth_deg", "pitch" for
+    // "row_pitch") is a likely slip.
     if (word.size() >= 3 && candidate.starts_with(word)) return std::string(candidate);
+    if (word.size() >= 4 && candidate.ends_with(word)) return std::string(candidate);
   }
   for (const auto candidate : candidates) {
     const std::size_t d = EditDistance(word, candidate);

@@ -1,3 +1,10 @@
-add_library(crashreel_kinematics error.cpp units.cpp bryant.cpp pose.cpp pose_track.cpp mesh.cpp)
-    target_include_directories(crashreel_kinematics PUBLIC ${PROJECT_SOURCE_DIR})
-        target_link_libraries(crashreel_kinematics PUBLIC Eigen3::Eigen PRIVATE crashreel_warnings)
+add_library(crashreel_kinematics
+  error.cpp
+  units.cpp
+  bryant.cpp
+  pose.cpp
+  pose_track.cpp
+  mesh.cpp
+)
+target_include_directories(crashreel_kinematics PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(crashreel_kinematics PUBLIC Eigen3::Eigen PRIVATE crashreel_warnings)

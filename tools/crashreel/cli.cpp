@@ -260,20 +260,6 @@ std::string FormatTime(double t) {
   return buffer;
 }
 
-// Renders chosen instants of a prepared scene; one GL context for all of them.
-class FrameRenderer {
- public:
-  FrameRenderer(const RenderSetup& setup, const OutputSpec& output)
-      : setup_(setup), renderer_({output.width, output.height, output.antialias}) {
-    for (const Mesh& mesh : setup.meshes) renderer_.AddMesh(mesh);
-  }
-  void Draw(double t, Image* out) { renderer_.Draw(setup_.At(t), out); }
-
- private:
-  const RenderSetup& setup_;
-  render::Renderer renderer_;
-};
-
 void CheckPngName(const std::filesystem::path& out) {
   if (out.extension() != ".png")
     throw UsageError(out.string() + ": a still is a PNG; name it *.png");
@@ -343,20 +329,23 @@ int Still(const Arguments& a, std::ostream& out) {
         "several stills need {t} or {frame} in the output name, e.g. -o still_{t}.png");
   // Check every name before rendering anything.
   std::vector<std::filesystem::path> paths;
+  std::vector<std::int64_t> frames;
   for (const Shot& shot : shots) {
+    // A still asked by time is numbered as the nearest movie frame.
     const std::int64_t frame =
         shot.frame >= 0 ? shot.frame
                         : static_cast<std::int64_t>(std::llround(
                               (shot.t - timeline.start) * timeline.frames_per_second_of_sim));
+    frames.push_back(frame);
     paths.push_back(Expand(output, shot.t, frame));
     CheckPngName(paths.back());
     RequireOutputFolder(paths.back());
   }
   const RenderSetup setup = PrepareRender(scene);
-  FrameRenderer renderer(setup, scene.spec.output);
+  FrameRenderer renderer(setup);
   for (std::size_t i = 0; i < shots.size(); ++i) {
     Image image;
-    renderer.Draw(shots[i].t, &image);
+    renderer.Draw(shots[i].t, frames[i], &image);
     WritePng(paths[i], image);
     out << paths[i].string() << "  t = " << FormatTime(shots[i].t) << " s\n";
   }
@@ -372,14 +361,14 @@ void RenderMovie(const LoadedScene& scene, const RenderSetup& setup, const Timel
   settings.crf = scene.spec.output.crf;
   settings.preset = scene.spec.output.preset;
   auto sink = OpenFrameSink(output, settings);
-  FrameRenderer renderer(setup, scene.spec.output);
+  FrameRenderer renderer(setup);
   const std::int64_t n = timeline.FrameCount();
   const auto started = std::chrono::steady_clock::now();
   for (std::int64_t k = 0; k < n; ++k) {
     // Leaving by exception removes the partial movie (the sink's temporary file).
     if (g_interrupted) throw Error(output, 0, "interrupted; nothing written");
     Image image;
-    renderer.Draw(timeline.TimeOf(k), &image);
+    renderer.Draw(timeline.TimeOf(k), k, &image);
     sink->Write(std::move(image));
     if (progress && (k % 10 == 0 || k + 1 == n))
       std::fprintf(stderr, "\rcrashreel: frame %lld/%lld", static_cast<long long>(k + 1),
@@ -511,12 +500,14 @@ int Demo(const Arguments& a, std::ostream& out) {
   for (const auto& w : scene.warnings) out << "warning: " << w << "\n";
   const RenderSetup setup = PrepareRender(scene);
   RenderMovie(scene, setup, scene.timeline(), (dir / "movie.mp4").string(), out, ::isatty(2) != 0);
-  FrameRenderer renderer(setup, scene.spec.output);
+  FrameRenderer renderer(setup);
   const double t0 = scene.range.start, t1 = scene.range.end;
   for (double f : {0.0, 0.25, 0.5, 0.75, 1.0}) {
     const double t = t0 + f * (t1 - t0);
     Image image;
-    renderer.Draw(t, &image);
+    const auto frame = static_cast<std::int64_t>(
+        std::llround((t - t0) * scene.timeline().frames_per_second_of_sim));
+    renderer.Draw(t, frame, &image);
     const auto path = dir / "stills" / ("t" + FormatTime(t) + "s.png");
     WritePng(path, image);
     out << path.string() << "  t = " << FormatTime(t) << " s\n";

@@ -136,9 +136,39 @@ render::DrawList RenderSetup::At(double t) const {
   return render::BuildDrawList(model, t, frame, camera.front().At(t), style);
 }
 
+FrameRenderer::FrameRenderer(const RenderSetup& setup)
+    : setup_(setup),
+      renderer_(std::make_unique<render::Renderer>(render::RendererOptions{
+          setup.output.width, setup.output.height, setup.output.antialias})) {
+  for (const Mesh& mesh : setup.meshes) renderer_->AddMesh(mesh);
+  const OverlaySpec& o = setup.overlay;
+  if (o.time || o.frame || !o.title.empty())
+    text_ = std::make_unique<render::TextOverlay>(setup.output.height, setup.style.background);
+}
+
+FrameRenderer::~FrameRenderer() = default;
+
+void FrameRenderer::Draw(double t, std::int64_t frame, Image* out) {
+  renderer_->Draw(setup_.At(t), out);
+  if (!text_) return;
+  const OverlaySpec& o = setup_.overlay;
+  std::vector<render::TextItem> items;
+  if (o.time)
+    items.push_back({render::FormatTime(o.time_format, t, o.time_unit == "ms" ? 1000.0 : 1.0),
+                     render::TextAnchor::kTopLeft});
+  if (!o.title.empty()) items.push_back({o.title, render::TextAnchor::kTopCenter});
+  if (o.frame) items.push_back({"frame " + std::to_string(frame), render::TextAnchor::kTopRight});
+  text_->Draw(items, out);
+}
+
 RenderSetup PrepareRender(const LoadedScene& scene) {
   const SceneSpec& spec = scene.spec;
   RenderSetup setup;
+  setup.overlay = spec.overlay;
+  setup.output = spec.output;
+  if (const auto problem = render::CheckTimeFormat(spec.overlay.time_format))
+    throw Error(spec.file.string(), spec.overlay.time_format_line,
+                "overlay.time_format: " + *problem);
   setup.model = scene.model;
   setup.meshes = scene.meshes;
   setup.frame = scene.frame();

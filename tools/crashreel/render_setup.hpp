@@ -4,10 +4,13 @@
 /// line's overrides): the model with the second seat row and the grid added, the camera path
 /// fitted once, the style, the overlay settings.
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "render/camera_path.hpp"
+#include "render/overlay.hpp"
+#include "render/renderer.hpp"
 #include "render/scene.hpp"
 #include "tools/crashreel/scene_setup.hpp"
 
@@ -21,8 +24,24 @@ struct RenderSetup {
   std::vector<render::CameraPath> camera;  ///< exactly one; a vector for late construction
   Eigen::AlignedBox3d bounds;              ///< what the animation covers in `frame`
   double grid_spacing = 0;                 ///< metres, 0 without a grid
+  OverlaySpec overlay;
+  OutputSpec output;
 
   render::DrawList At(double t) const;
+};
+
+/// Draws frames of a prepared scene, overlays included; one GL context for all of them.
+class FrameRenderer {
+ public:
+  explicit FrameRenderer(const RenderSetup& setup);
+  ~FrameRenderer();
+  /// The picture at time t; `frame` is the movie frame number shown when the overlay asks.
+  void Draw(double t, std::int64_t frame, Image* out);
+
+ private:
+  const RenderSetup& setup_;
+  std::unique_ptr<render::Renderer> renderer_;
+  std::unique_ptr<render::TextOverlay> text_;
 };
 
 /// The grid spacing for a scene unit and the extent to cover: a round number of scene units
