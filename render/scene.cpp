@@ -124,11 +124,4 @@ std::vector<Eigen::Vector3d> FramingPoints(const Model& model, const std::vector
   return points;
 }
 
-Eigen::AlignedBox3d AnimationBounds(const Model& model, const std::vector<Mesh>& meshes,
-                                    TimeRange range, Frame frame, int samples) {
-  Eigen::AlignedBox3d box;
-  for (const auto& p : FramingPoints(model, meshes, range, frame, samples)) box.extend(p);
-  return box;
-}
-
 }  // namespace crashreel::render

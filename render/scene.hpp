@@ -74,8 +74,4 @@ DrawList BuildDrawList(const Model& model, double t, Frame frame, const Camera& 
 std::vector<Eigen::Vector3d> FramingPoints(const Model& model, const std::vector<Mesh>& meshes,
                                            TimeRange range, Frame frame, int samples = 200);
 
-/// The axis-aligned bounds of FramingPoints(): what the animation covers.
-Eigen::AlignedBox3d AnimationBounds(const Model& model, const std::vector<Mesh>& meshes,
-                                    TimeRange range, Frame frame, int samples = 200);
-
 }  // namespace crashreel::render

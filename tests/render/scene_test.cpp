@@ -1,0 +1,85 @@
+// Scene building without GL: body poses in the sled and ground frames, draw lists, framing
+// points.
+#include "render/scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include "sim/kinematics/units.hpp"
+
+namespace crashreel::render {
+namespace {
+
+Model TwoSampleModel() {
+  Model m;
+  SegmentTrack head;
+  head.times = {0, 1};
+  head.poses = {Pose::FromBryant({1, 0, -1}, {}), Pose::FromBryant({2, 0, -1}, {0, kPi / 2, 0})};
+  m.poses.order = {"head"};
+  m.poses.segments["head"] = head;
+  SegmentTrack sled;
+  sled.times = {0, 1};
+  sled.poses = {Pose::FromBryant({0, 0, 0}, {}), Pose::FromBryant({10, 0, 0}, {0, 0, kPi / 2})};
+  m.sled = sled;
+  m.bodies.push_back({"head", 0, Anchor::kSegment, "head", Pose::FromBryant({0.1, 0, 0}, {}), {1, 0, 0}});
+  m.bodies.push_back({"seat", 0, Anchor::kSled, "", Pose::FromBryant({0, 0, 0.5}, {}), {0, 1, 0}});
+  m.bodies.push_back({"wall", 0, Anchor::kGround, "", Pose::FromBryant({20, 0, 0}, {}), {0, 0, 1}});
+  return m;
+}
+
+TEST(SceneBuilding, BodyPosesInBothFrames) {
+  const Model m = TwoSampleModel();
+  const double t = 0.5;
+  // Independently: the sled at t is x = 5 m, turned 45 deg about z; the head at x = 1.5,
+  // pitched 45 deg; the offset is 0.1 m along the head's own x.
+  const Eigen::Matrix3d r_sled = BryantToMatrix({0, 0, kPi / 4});
+  const Eigen::Matrix3d r_head = BryantToMatrix({0, kPi / 4, 0});
+  const Eigen::Vector3d head_in_sled = Eigen::Vector3d(1.5, 0, -1) + r_head * Eigen::Vector3d(0.1, 0, 0);
+  EXPECT_TRUE(m.BodyPose(m.bodies[0], t, Frame::kSled).p.isApprox(head_in_sled, 1e-12));
+  EXPECT_TRUE(m.BodyPose(m.bodies[0], t, Frame::kGround)
+                  .p.isApprox(Eigen::Vector3d(5, 0, 0) + r_sled * head_in_sled, 1e-12));
+  EXPECT_TRUE(m.BodyPose(m.bodies[0], t, Frame::kGround)
+                  .q.toRotationMatrix()
+                  .isApprox(r_sled * r_head, 1e-12));
+  // Sled-attached: fixed in the sled view, carried in the ground view.
+  EXPECT_TRUE(m.BodyPose(m.bodies[1], t, Frame::kSled).p.isApprox(Eigen::Vector3d(0, 0, 0.5)));
+  EXPECT_TRUE(m.BodyPose(m.bodies[1], t, Frame::kGround)
+                  .p.isApprox(Eigen::Vector3d(5, 0, 0) + r_sled * Eigen::Vector3d(0, 0, 0.5), 1e-12));
+  // Ground-attached: fixed in the ground view, moving backwards through the sled view.
+  EXPECT_TRUE(m.BodyPose(m.bodies[2], t, Frame::kGround).p.isApprox(Eigen::Vector3d(20, 0, 0)));
+  EXPECT_TRUE(m.BodyPose(m.bodies[2], t, Frame::kSled)
+                  .p.isApprox(r_sled.transpose() * Eigen::Vector3d(15, 0, 0), 1e-12));
+}
+
+TEST(SceneBuilding, DrawListCarriesPosesAndLineColours) {
+  Model m = TwoSampleModel();
+  m.bodies[1].decoration = true;
+  Style style;
+  style.mode = Mode::kHiddenLine;
+  const DrawList list = BuildDrawList(m, 0.5, Frame::kGround, Camera{}, style);
+  ASSERT_EQ(list.items.size(), 3u);
+  EXPECT_TRUE(list.items[0].model.cast<double>().isApprox(
+      m.BodyPose(m.bodies[0], 0.5, Frame::kGround).Matrix(), 1e-6));
+  EXPECT_TRUE(list.items[0].line_color.isApprox(Eigen::Vector3f(0.7f, 0, 0)));  // darkened
+  EXPECT_TRUE(list.items[1].line_color.isApprox(Eigen::Vector3f(0, 1, 0)));     // decoration
+  EXPECT_TRUE(list.items[1].decoration);
+}
+
+TEST(SceneBuilding, FramingPointsFollowTheMotionAndSkipDecorations) {
+  Model m = TwoSampleModel();
+  Mesh point;
+  point.positions = {Eigen::Vector3f::Zero()};
+  point.edges = {{0, 0}};
+  m.bodies[2].decoration = true;
+  const auto points = FramingPoints(m, {point}, {0, 1}, Frame::kSled, 3);
+  Eigen::AlignedBox3d box;
+  for (const auto& p : points) box.extend(p);
+  // The head (offset 0.1 m along its x) goes from x = 1.1 to x = 2 (pitched 90 deg at the
+  // end: its x points to -z); the seat stays at z = 0.5; the ground wall is left out.
+  EXPECT_NEAR(box.min().x(), 0, 1e-12);  // the seat
+  EXPECT_NEAR(box.max().x(), 2, 1e-9);
+  EXPECT_NEAR(box.max().z(), 0.5, 1e-12);
+  EXPECT_NEAR(box.min().z(), -1.1, 1e-9);
+}
+
+}  // namespace
+}  // namespace crashreel::render
