@@ -11,7 +11,7 @@ add_executable(crashreel crashreel/main.cpp)
 target_link_libraries(crashreel PRIVATE crashreel_cli crashreel_warnings)
 
 add_executable(crashreel-bench bench/bench.cpp)
-target_link_libraries(crashreel-bench PRIVATE crashreel_cli crashreel_warnings)
+target_link_libraries(crashreel-bench PRIVATE crashreel_cli crashreel_assetgen crashreel_warnings)
 
 # Generator of the default assets (assets/): `build/crashreel-assetgen assets`.
 add_library(crashreel_assetgen assetgen/primitives.cpp assetgen/writers.cpp)
