@@ -5,6 +5,7 @@
 //   --frames N  frames of the timed movies (default 300; --quick: 60)
 //   --runs N    runs of each timed figure, the median is reported (default 3; --quick: 1)
 //   --quick     smoke run: fewer frames and runs (under a minute on 2 cores)
+//   --no-aa     without 4x MSAA (passes --no-aa to crashreel; baselines alike)
 //   --keep      keep the temporary folder (scene, movies) and print its path
 //
 // What it does, in order:
@@ -69,6 +70,7 @@ using Clock = std::chrono::steady_clock;
 struct Options {
   bool quick = false;
   bool keep = false;
+  bool no_aa = false;
   int frames = 300;
   int runs = 3;
 };
@@ -76,7 +78,7 @@ struct Options {
 [[noreturn]] void Usage(const std::string& message) {
   std::fprintf(stderr,
                "crashreel-bench: %s\nusage: crashreel-bench [--quick] [--frames N] [--runs N] "
-               "[--keep]\n",
+               "[--no-aa] [--keep]\n",
                message.c_str());
   std::exit(1);
 }
@@ -99,12 +101,14 @@ Options ParseOptions(int argc, char** argv) {
       o.quick = true;
     } else if (a == "--keep") {
       o.keep = true;
+    } else if (a == "--no-aa") {
+      o.no_aa = true;
     } else if (a == "--frames") {
       frames = number(i, "--frames", 2, 100000);
     } else if (a == "--runs") {
       runs = number(i, "--runs", 1, 100);
     } else if (a == "--help" || a == "-h") {
-      std::printf("usage: crashreel-bench [--quick] [--frames N] [--runs N] [--keep]\n");
+      std::printf("usage: crashreel-bench [--quick] [--frames N] [--runs N] [--no-aa] [--keep]\n");
       std::exit(0);
     } else {
       Usage("unknown option '" + a + "'");
@@ -140,6 +144,28 @@ double CpuSeconds() {
 
 double Seconds(const timeval& tv) {
   return static_cast<double>(tv.tv_sec) + 1e-6 * static_cast<double>(tv.tv_usec);
+}
+
+// Busy CPU seconds of the whole machine so far (every process, /proc/stat): what other tenants
+// used during a measurement is this delta minus our own CPU time.
+double MachineBusySeconds() {
+  std::ifstream in("/proc/stat");
+  std::string cpu;
+  in >> cpu;
+  double ticks[8] = {};
+  for (double& t : ticks) in >> t;
+  const double idle = ticks[3] + ticks[4];  // idle, iowait
+  double total = 0;
+  for (double t : ticks) total += t;
+  return (total - idle) / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
+double SelfRssMb() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmRSS:", 0) == 0) return std::strtod(line.c_str() + 6, nullptr) / 1024.0;
+  return 0;
 }
 
 // ---- machine facts ----------------------------------------------------------------------------
@@ -292,6 +318,10 @@ struct ChildResult {
   std::string output;  // stdout and stderr, merged
   double wall_s = 0, user_s = 0, sys_s = 0;
   double max_rss_mb = 0;
+  double machine_busy_s = 0;  // CPU seconds the whole machine spent meanwhile
+  double cores() const { return (user_s + sys_s) / wall_s; }
+  // Cores other processes kept busy meanwhile (noise from other tenants).
+  double others_cores() const { return std::max(0.0, machine_busy_s - user_s - sys_s) / wall_s; }
 };
 
 // fork/exec of `program args...`, stdout and stderr captured through one pipe; wait4 gives the
@@ -306,6 +336,7 @@ ChildResult RunChild(const fs::path& program, const std::vector<std::string>& ar
   int fds[2];
   if (pipe(fds) != 0) throw Error(std::string("pipe: ") + std::strerror(errno));
   std::fflush(nullptr);
+  const double busy0 = MachineBusySeconds();
   const auto started = Clock::now();
   const pid_t pid = fork();
   if (pid < 0) throw Error(std::string("fork: ") + std::strerror(errno));
@@ -335,6 +366,7 @@ ChildResult RunChild(const fs::path& program, const std::vector<std::string>& ar
   while (wait4(pid, &status, 0, &usage) < 0)
     if (errno != EINTR) throw Error(std::string("wait4: ") + std::strerror(errno));
   r.wall_s = std::chrono::duration<double>(Clock::now() - started).count();
+  r.machine_busy_s = MachineBusySeconds() - busy0;
   r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   r.user_s = Seconds(usage.ru_utime);
   r.sys_s = Seconds(usage.ru_stime);
@@ -438,12 +470,15 @@ struct RenderRun {
 };
 
 RenderRun MeasureRender(const fs::path& crashreel, const fs::path& scene, const fs::path& out,
-                        int frames) {
+                        int frames, const std::vector<std::string>& extra) {
   RenderRun r;
   std::error_code ec;
   fs::remove(out, ec);
-  r.child = RunChild(crashreel, {"render", scene.string(), "-o", out.string(), "--slowdown",
-                                 Format("%.17g", SlowdownFor(frames))});
+  std::vector<std::string> args = {"render",     scene.string(),
+                                   "-o",         out.string(),
+                                   "--slowdown", Format("%.17g", SlowdownFor(frames))};
+  args.insert(args.end(), extra.begin(), extra.end());
+  r.child = RunChild(crashreel, args);
   const std::string& text = r.child.output;
   const std::string marker = " frames, t = ";
   if (const auto at = text.find(marker); at != std::string::npos) {
@@ -473,7 +508,20 @@ RenderRun MeasureRender(const fs::path& crashreel, const fs::path& scene, const 
 struct Throughput {
   double fps = 0;
   double cpu_ms_per_frame = 0;  // process CPU (every thread) per frame
+  double others_cores = 0;      // cores other processes kept busy meanwhile
 };
+
+// Times `body` (n frames) in this process: frames/s, our CPU per frame, others' load.
+template <typename Body>
+Throughput Time(std::int64_t n, Body body) {
+  const double busy0 = MachineBusySeconds(), cpu0 = CpuSeconds();
+  const auto t0 = Clock::now();
+  body();
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double cpu = CpuSeconds() - cpu0, busy = MachineBusySeconds() - busy0;
+  return {static_cast<double>(n) / wall, 1e3 * cpu / static_cast<double>(n),
+          std::max(0.0, busy - cpu) / wall};
+}
 
 class SceneRenderer {
  public:
@@ -500,15 +548,12 @@ class SceneRenderer {
 };
 
 Throughput RenderOnly(SceneRenderer& renderer, const cli::Timeline& timeline, std::int64_t n) {
-  const double cpu0 = CpuSeconds();
-  const auto t0 = Clock::now();
-  for (std::int64_t k = 0; k < n; ++k) {
-    Image image = renderer.Draw(timeline.TimeOf(k));
-    if (image.rgba.empty()) throw Error("internal: empty frame");
-  }
-  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  const double cpu = CpuSeconds() - cpu0;
-  return {static_cast<double>(n) / wall, 1e3 * cpu / static_cast<double>(n)};
+  return Time(n, [&] {
+    for (std::int64_t k = 0; k < n; ++k) {
+      Image image = renderer.Draw(timeline.TimeOf(k));
+      if (image.rgba.empty()) throw Error("internal: empty frame");
+    }
+  });
 }
 
 Throughput EncodeOnly(const std::vector<Image>& ring, const VideoSettings& settings,
@@ -516,21 +561,19 @@ Throughput EncodeOnly(const std::vector<Image>& ring, const VideoSettings& setti
   // The ring plays forwards and backwards, so motion stays smooth as in the real movie.
   const auto period = static_cast<std::int64_t>(std::max<std::size_t>(1, 2 * ring.size() - 2));
   auto sink = OpenFrameSink(out, settings);
-  const double cpu0 = CpuSeconds();
-  const auto t0 = Clock::now();
-  for (std::int64_t k = 0; k < n; ++k) {
-    std::int64_t i = k % period;
-    if (i >= static_cast<std::int64_t>(ring.size())) i = period - i;
-    sink->Write(ring[static_cast<std::size_t>(i)]);  // a copy: the CLI hands over fresh frames
-  }
-  sink->Finish();
-  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  const double cpu = CpuSeconds() - cpu0;
+  const Throughput t = Time(n, [&] {
+    for (std::int64_t k = 0; k < n; ++k) {
+      std::int64_t i = k % period;
+      if (i >= static_cast<std::int64_t>(ring.size())) i = period - i;
+      sink->Write(ring[static_cast<std::size_t>(i)]);  // a copy: the CLI hands over fresh frames
+    }
+    sink->Finish();
+  });
   if (sink->frames_written() != n || Mp4VideoSamples(out) != n)
     throw Error(out.string() + ": encode-only movie has the wrong frame count");
   std::error_code ec;
   fs::remove(out, ec);
-  return {static_cast<double>(n) / wall, 1e3 * cpu / static_cast<double>(n)};
+  return t;
 }
 
 // ---- report -----------------------------------------------------------------------------------
@@ -545,6 +588,23 @@ struct Figures {
   }
 };
 
+// The temporary folder, removed on every way out unless --keep.
+struct TempDir {
+  fs::path path;
+  bool keep = false;
+  TempDir() {
+    char pattern[] = "/tmp/crashreel-bench-XXXXXX";
+    if (!mkdtemp(pattern)) throw Error(std::string("mkdtemp: ") + std::strerror(errno));
+    path = pattern;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    if (!keep) fs::remove_all(path, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+};
+
 int Main(int argc, char** argv) {
   // As crashreel's main: llvmpipe allocates and frees large buffers every frame; glibc's heap
   // trimming would hand them back and fault them in again (rendering-notes.md). Without this
@@ -553,26 +613,25 @@ int Main(int argc, char** argv) {
   mallopt(M_TOP_PAD, 64 << 20);
   const Options opt = ParseOptions(argc, argv);
   const int n = opt.frames, long_n = 10 * opt.frames;
+  const std::vector<std::string> extra =
+      opt.no_aa ? std::vector<std::string>{"--no-aa"} : std::vector<std::string>{};
 
   const fs::path self = fs::read_symlink("/proc/self/exe");
   const fs::path crashreel = self.parent_path() / "crashreel";
   if (access(crashreel.c_str(), X_OK) != 0)
     throw Error(crashreel.string() + ": not found next to crashreel-bench (build both)");
-
-  char pattern[] = "/tmp/crashreel-bench-XXXXXX";
-  const char* made = mkdtemp(pattern);
-  if (!made) throw Error(std::string("mkdtemp: ") + std::strerror(errno));
-  const fs::path dir = made;
+  TempDir dir;
+  dir.keep = opt.keep;
 
   const long nproc = sysconf(_SC_NPROCESSORS_ONLN);
   const std::string cpu = CpuModel();
-  std::printf("crashreel-bench: %s, %d frames x %d run(s), memory at %d and %d frames\n",
-              opt.quick ? "quick" : "full", n, opt.runs, n, long_n);
+  std::printf("crashreel-bench: %s, %d frames x %d run(s), memory at %d and %d frames%s\n",
+              opt.quick ? "quick" : "full", n, opt.runs, n, long_n, opt.no_aa ? ", no AA" : "");
   std::printf("machine   nproc %ld, %s, LP_NUM_THREADS=%s, GLIBC_TUNABLES=%s\n", nproc, cpu.c_str(),
               EnvOr("LP_NUM_THREADS", "(unset)").c_str(),
               EnvOr("GLIBC_TUNABLES", "(unset)").c_str());
 
-  const GeneratedScene generated = WriteScene(dir, SlowdownFor(n));
+  const GeneratedScene generated = WriteScene(dir.path, SlowdownFor(n));
   std::printf("scene     %s: %d segments + seat, %zu triangles, 1280x720\n",
               generated.scene.c_str(), generated.segments, generated.triangles);
   const ChildResult info = RunChild(crashreel, {"info", generated.scene.string()});
@@ -585,8 +644,10 @@ int Main(int argc, char** argv) {
           line.rfind("warnings", 0) == 0)
         std::printf("  info: %s\n", line.c_str());
   }
-  std::printf("command   %s render %s -o OUT.mp4 --slowdown %s\n", crashreel.c_str(),
-              generated.scene.c_str(), Format("%.17g", SlowdownFor(n)).c_str());
+  std::string extra_text;
+  for (const auto& e : extra) extra_text += " " + e;
+  std::printf("command   %s render %s -o OUT.mp4 --slowdown %s%s\n", crashreel.c_str(),
+              generated.scene.c_str(), Format("%.17g", SlowdownFor(n)).c_str(), extra_text.c_str());
   std::fflush(stdout);
 
   bool all_ok = true;
@@ -597,20 +658,28 @@ int Main(int argc, char** argv) {
     }
   };
 
-  // 2. The pipeline, a fresh process per run. These run first, while this process is small.
-  std::printf("\ncrashreel render to MP4, %d frames, one process per run\n", n);
-  std::printf("  %-6s %8s %11s %11s %8s %10s %9s %8s\n", "run", "wall s", "fps wall", "fps loop",
-              "CPU s", "startup s", "peak MB", "MP4 MB");
+  // 2. The pipeline, a fresh process per run. These run before anything big is loaded here: a
+  // forked child's ru_maxrss also counts pages it inherited from this process until exec
+  // (measured: 271 MB became 363 MB when forked after the baselines).
+  const double self_rss = SelfRssMb();
+  std::printf("\ncrashreel render to MP4, %d frames, one process per run (this process: %.0f MB)\n",
+              n, self_rss);
+  std::printf("  %-6s %7s %9s %9s %7s %6s %7s %8s %8s %7s\n", "run", "wall s", "fps wall",
+              "fps loop", "CPU s", "cores", "others", "start s", "peak MB", "MP4 MB");
+  auto print_run = [&](const std::string& label, const RenderRun& r) {
+    const double startup =
+        r.loop_fps > 0 ? r.child.wall_s - static_cast<double>(r.cli_frames) / r.loop_fps : 0;
+    std::printf("  %-6s %7.2f %9.1f %9.1f %7.2f %6.2f %7.2f %8.2f %8.1f %7.2f\n", label.c_str(),
+                r.child.wall_s, r.wall_fps(), r.loop_fps, r.cpu_s(), r.child.cores(),
+                r.child.others_cores(), startup, r.child.max_rss_mb, r.file_mb);
+    std::fflush(stdout);
+    report_problem(r);
+  };
   std::vector<RenderRun> runs;
   for (int i = 0; i < opt.runs; ++i) {
     std::fprintf(stderr, "crashreel-bench: render run %d/%d (%d frames)\n", i + 1, opt.runs, n);
-    runs.push_back(MeasureRender(crashreel, generated.scene, dir / "movie.mp4", n));
-    const RenderRun& r = runs.back();
-    const double startup = r.loop_fps > 0 ? r.child.wall_s - n / r.loop_fps : 0;
-    std::printf("  %-6d %8.2f %11.1f %11.1f %8.2f %10.2f %9.1f %8.2f\n", i + 1, r.child.wall_s,
-                r.wall_fps(), r.loop_fps, r.cpu_s(), startup, r.child.max_rss_mb, r.file_mb);
-    std::fflush(stdout);
-    report_problem(r);
+    runs.push_back(MeasureRender(crashreel, generated.scene, dir.path / "movie.mp4", n, extra));
+    print_run(std::to_string(i + 1), runs.back());
   }
   std::vector<double> wall_fps, loop_fps, rss, cpu_per_frame, startup;
   for (const RenderRun& r : runs) {
@@ -621,28 +690,27 @@ int Main(int argc, char** argv) {
     startup.push_back(r.loop_fps > 0 ? r.child.wall_s - n / r.loop_fps : 0);
   }
   const double wall_fps_median = Median(wall_fps), loop_fps_median = Median(loop_fps);
-  std::printf("  %-6s %8s %11.1f %11.1f %8s %10.2f %9.1f\n", "median", "", wall_fps_median,
-              loop_fps_median, "", Median(startup), Median(rss));
+  std::printf("  %-6s %7s %9.1f %9.1f %7s %6s %7s %8.2f %8.1f   (CPU %.1f ms/frame)\n", "median",
+              "", wall_fps_median, loop_fps_median, "", "", "", Median(startup), Median(rss),
+              Median(cpu_per_frame));
 
-  // 3. Memory at 10x the frames.
-  std::printf("\npeak memory, %d vs %d frames\n", n, long_n);
+  // 3. Memory at 10x the frames (same scene, ten times the slowdown).
   std::fprintf(stderr, "crashreel-bench: memory run (%d frames)\n", long_n);
-  const RenderRun long_run = MeasureRender(crashreel, generated.scene, dir / "long.mp4", long_n);
-  report_problem(long_run);
+  const RenderRun long_run =
+      MeasureRender(crashreel, generated.scene, dir.path / "long.mp4", long_n, extra);
+  print_run(std::to_string(long_n) + "f", long_run);
   const double rss_short = *std::max_element(rss.begin(), rss.end());
   const double rss_ratio = long_run.child.max_rss_mb / rss_short;
-  std::printf(
-      "  %d frames: %.1f MB (max of %d run(s)); %d frames: %.1f MB (%.1f fps wall, "
-      "%.1f fps loop, MP4 %.1f MB)\n",
-      n, rss_short, opt.runs, long_n, long_run.child.max_rss_mb, long_run.wall_fps(),
-      long_run.loop_fps, long_run.file_mb);
-  std::printf("  ratio %.3f (target: within 10 %%: %s)\n", rss_ratio,
+  std::printf("\npeak memory  %d frames: %.1f MB (max of %d run(s)), %d frames: %.1f MB\n", n,
+              rss_short, opt.runs, long_n, long_run.child.max_rss_mb);
+  std::printf("             ratio %.3f (target: within 10 %%: %s)\n", rss_ratio,
               std::abs(rss_ratio - 1) <= 0.10 ? "met" : "NOT met");
   std::fflush(stdout);
 
   // 4. Baselines, in this process.
   std::fprintf(stderr, "crashreel-bench: baselines\n");
-  const cli::LoadedScene scene = cli::LoadSceneFiles(generated.scene);
+  cli::LoadedScene scene = cli::LoadSceneFiles(generated.scene);
+  if (opt.no_aa) scene.spec.output.antialias = false;
   const cli::Timeline timeline = scene.timeline();
   if (timeline.FrameCount() != n) throw Error("internal: the scene's timeline is not N frames");
   SceneRenderer renderer(scene);
@@ -662,14 +730,15 @@ int Main(int argc, char** argv) {
   settings.crf = scene.spec.output.crf;
   settings.preset = scene.spec.output.preset;
   for (int i = 0; i < opt.runs; ++i)
-    encode_only.push_back(EncodeOnly(ring, settings, dir / "encode.mp4", n));
+    encode_only.push_back(EncodeOnly(ring, settings, dir.path / "encode.mp4", n));
   auto medians = [](const std::vector<Throughput>& v) {
-    std::vector<double> fps, cpu_ms;
+    std::vector<double> fps, cpu_ms, others;
     for (const auto& t : v) {
       fps.push_back(t.fps);
       cpu_ms.push_back(t.cpu_ms_per_frame);
+      others.push_back(t.others_cores);
     }
-    return Throughput{Median(fps), Median(cpu_ms)};
+    return Throughput{Median(fps), Median(cpu_ms), Median(others)};
   };
   auto list = [](const std::vector<Throughput>& v) {
     std::string s;
@@ -680,21 +749,28 @@ int Main(int argc, char** argv) {
   const double bound = 1 / (1 / r.fps + 1 / e.fps);
   const double cpu_bound =
       1e3 * static_cast<double>(nproc) / (r.cpu_ms_per_frame + e.cpu_ms_per_frame);
-  std::printf("  %-34s %8s %14s   %s\n", "", "fps", "CPU ms/frame", "runs (fps)");
-  std::printf("  %-34s %8.1f %14.2f   %s\n", "render only (draw + readback)", r.fps,
-              r.cpu_ms_per_frame, list(render_only).c_str());
-  std::printf("  %-34s %8.1f %14.2f   %s (ring of %zu frames)\n", "encode only (OpenFrameSink)",
-              e.fps, e.cpu_ms_per_frame, list(encode_only).c_str(), ring.size());
-  std::printf("  %-34s %8.1f\n", "two-core bound 1/(1/render+1/enc)", bound);
-  std::printf("  %-34s %8.1f\n", "CPU bound nproc/(render+enc CPU)", cpu_bound);
-  std::printf("  %-34s %8.1f %14.2f   (%.0f %% of the bound; whole process %.1f fps)\n",
-              "pipeline, crashreel render (loop)", loop_fps_median, Median(cpu_per_frame),
-              100 * loop_fps_median / bound, wall_fps_median);
+  std::vector<double> pipeline_others;
+  for (const RenderRun& run : runs) pipeline_others.push_back(run.child.others_cores());
+  std::printf("  %-36s %7s %13s %7s   %s\n", "", "fps", "CPU ms/frame", "others", "runs (fps)");
+  std::printf("  %-36s %7.1f %13.2f %7.2f   %s\n", "render only (draw + readback)", r.fps,
+              r.cpu_ms_per_frame, r.others_cores, list(render_only).c_str());
+  std::printf("  %-36s %7.1f %13.2f %7.2f   %s (ring of %zu frames)\n",
+              "encode only (OpenFrameSink)", e.fps, e.cpu_ms_per_frame, e.others_cores,
+              list(encode_only).c_str(), ring.size());
+  std::printf("  %-36s %7.1f\n", "two-core bound 1/(1/render + 1/encode)", bound);
+  std::printf("  %-36s %7.1f\n", "CPU bound nproc/(render + encode CPU)", cpu_bound);
+  std::printf("  %-36s %7.1f %13.2f %7.2f   %.0f %% of the two-core bound\n",
+              "pipeline: crashreel render, loop", loop_fps_median, Median(cpu_per_frame),
+              Median(pipeline_others), 100 * loop_fps_median / bound);
+  std::printf(
+      "  (CPU ms/frame counts every thread; others = cores other processes kept busy;\n"
+      "   the pipeline's CPU includes start-up)\n");
 
   Figures f;
   f.Add("nproc", static_cast<double>(nproc), "%.0f");
   f.AddText("cpu_model", cpu);
   f.AddText("gl_renderer", gl);
+  f.Add("antialias", scene.spec.output.antialias ? 1 : 0, "%.0f");
   f.Add("triangles", static_cast<double>(generated.triangles), "%.0f");
   f.Add("frames", n, "%.0f");
   f.Add("runs", opt.runs, "%.0f");
@@ -706,9 +782,11 @@ int Main(int argc, char** argv) {
   f.Add("render_loop_fps_median", loop_fps_median);
   f.Add("render_startup_s_median", Median(startup), "%.3f");
   f.Add("render_cpu_ms_per_frame_median", Median(cpu_per_frame));
+  f.Add("render_others_cores_median", Median(pipeline_others));
   f.Add("peak_rss_mb_" + std::to_string(n), rss_short, "%.1f");
   f.Add("peak_rss_mb_" + std::to_string(long_n), long_run.child.max_rss_mb, "%.1f");
   f.Add("peak_rss_ratio", rss_ratio, "%.3f");
+  f.Add("long_render_fps", long_run.wall_fps());
   f.Add("renderonly_fps", r.fps);
   f.Add("renderonly_cpu_ms_per_frame", r.cpu_ms_per_frame);
   f.Add("encodeonly_fps", e.fps);
@@ -720,12 +798,7 @@ int Main(int argc, char** argv) {
   std::printf("\n");
   for (const auto& [key, value] : f.lines)
     std::printf("bench: %s=%s\n", key.c_str(), value.c_str());
-
-  std::error_code ec;
-  if (opt.keep)
-    std::printf("kept %s\n", dir.c_str());
-  else
-    fs::remove_all(dir, ec);
+  if (opt.keep) std::printf("kept %s\n", dir.path.c_str());
   return all_ok ? 0 : 1;
 }
 
