@@ -73,6 +73,8 @@ struct Options {
   bool no_aa = false;
   int frames = 300;
   int runs = 3;
+  std::string baseline;        // internal: "render" or "encode" in a child process
+  std::string baseline_scene;  // internal: its scene file
 };
 
 [[noreturn]] void Usage(const std::string& message) {
@@ -107,6 +109,10 @@ Options ParseOptions(int argc, char** argv) {
       frames = number(i, "--frames", 2, 100000);
     } else if (a == "--runs") {
       runs = number(i, "--runs", 1, 100);
+    } else if (a == "--baseline-child" && i + 2 < argc) {
+      o.baseline = argv[++i];
+      o.baseline_scene = argv[++i];
+      if (o.baseline != "render" && o.baseline != "encode") Usage("bad --baseline-child");
     } else if (a == "--help" || a == "-h") {
       std::printf("usage: crashreel-bench [--quick] [--frames N] [--runs N] [--no-aa] [--keep]\n");
       std::exit(0);
@@ -115,7 +121,7 @@ Options ParseOptions(int argc, char** argv) {
     }
   }
   if (o.quick) {
-    o.frames = 60;
+    o.frames = 40;
     o.runs = 1;
   }
   if (frames) o.frames = *frames;
@@ -605,13 +611,71 @@ struct TempDir {
   TempDir& operator=(const TempDir&) = delete;
 };
 
-int Main(int argc, char** argv) {
+// Internal mode: one baseline in a fresh process (crashreel-bench --baseline-child KIND SCENE),
+// so that every measurement starts clean and this one's memory never reaches the parent's
+// other children. Prints "baseline fps=... cpu_ms=... others=..." and "gl=...".
+int BaselineChild(const Options& opt) {
   // As crashreel's main: llvmpipe allocates and frees large buffers every frame; glibc's heap
   // trimming would hand them back and fault them in again (rendering-notes.md). Without this
-  // the in-process baselines would not be comparable with the CLI.
+  // the baselines would not be comparable with the CLI.
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   mallopt(M_TOP_PAD, 64 << 20);
+  cli::LoadedScene scene = cli::LoadSceneFiles(opt.baseline_scene);
+  if (opt.no_aa) scene.spec.output.antialias = false;
+  const cli::Timeline timeline = scene.timeline();
+  const std::int64_t n = timeline.FrameCount();
+  SceneRenderer renderer(scene);
+  Throughput t;
+  if (opt.baseline == "render") {
+    t = RenderOnly(renderer, timeline, n);
+  } else {
+    std::vector<Image> ring;
+    for (std::int64_t k = 0; k < std::min<std::int64_t>(n, 30); ++k)
+      ring.push_back(renderer.Draw(timeline.TimeOf(k)));
+    VideoSettings settings;
+    settings.width = scene.spec.output.width;
+    settings.height = scene.spec.output.height;
+    settings.fps = scene.spec.output.fps;
+    settings.crf = scene.spec.output.crf;
+    settings.preset = scene.spec.output.preset;
+    const fs::path out = fs::path(opt.baseline_scene).parent_path() / "encode-only.mp4";
+    t = EncodeOnly(ring, settings, out, n);
+  }
+  std::printf("baseline fps=%.6f cpu_ms=%.6f others=%.6f frames=%lld\ngl=%s\n", t.fps,
+              t.cpu_ms_per_frame, t.others_cores, static_cast<long long>(n),
+              renderer.Description().c_str());
+  return 0;
+}
+
+struct Baseline {
+  Throughput t;
+  std::string gl;
+  double max_rss_mb = 0;
+};
+
+Baseline RunBaseline(const fs::path& self, const std::string& kind, const fs::path& scene,
+                     bool no_aa, int frames) {
+  std::vector<std::string> args = {"--baseline-child", kind, scene.string()};
+  if (no_aa) args.push_back("--no-aa");
+  const ChildResult c = RunChild(self, args);
+  Baseline b;
+  long long n = 0;
+  const auto at = c.output.find("baseline fps=");
+  if (c.status != 0 || at == std::string::npos ||
+      std::sscanf(c.output.c_str() + at, "baseline fps=%lf cpu_ms=%lf others=%lf frames=%lld",
+                  &b.t.fps, &b.t.cpu_ms_per_frame, &b.t.others_cores, &n) != 4 ||
+      n != frames)
+    throw Error(kind + "-only baseline failed (status " + std::to_string(c.status) +
+                "): " + c.output);
+  if (const auto g = c.output.find("gl="); g != std::string::npos)
+    b.gl = c.output.substr(g + 3, c.output.find('\n', g) - g - 3);
+  b.max_rss_mb = c.max_rss_mb;
+  return b;
+}
+
+int Main(int argc, char** argv) {
   const Options opt = ParseOptions(argc, argv);
+  if (!opt.baseline.empty()) return BaselineChild(opt);
   const int n = opt.frames, long_n = 10 * opt.frames;
   const std::vector<std::string> extra =
       opt.no_aa ? std::vector<std::string>{"--no-aa"} : std::vector<std::string>{};
@@ -632,6 +696,7 @@ int Main(int argc, char** argv) {
               EnvOr("GLIBC_TUNABLES", "(unset)").c_str());
 
   const GeneratedScene generated = WriteScene(dir.path, SlowdownFor(n));
+  malloc_trim(0);  // keep this process small: children start as a copy of it
   std::printf("scene     %s: %d segments + seat, %zu triangles, 1280x720\n",
               generated.scene.c_str(), generated.segments, generated.triangles);
   const ChildResult info = RunChild(crashreel, {"info", generated.scene.string()});
@@ -650,20 +715,28 @@ int Main(int argc, char** argv) {
               generated.scene.c_str(), Format("%.17g", SlowdownFor(n)).c_str(), extra_text.c_str());
   std::fflush(stdout);
 
-  bool all_ok = true;
-  auto report_problem = [&](const RenderRun& r) {
-    if (!r.ok) {
-      std::printf("  PROBLEM: %s\n", r.problem.c_str());
-      all_ok = false;
-    }
-  };
+  // Rounds of (pipeline, render only, encode only), each a fresh process, so that the three
+  // figures of a round see about the same machine. This process stays small: a forked child's
+  // ru_maxrss also counts what it inherited until exec (measured: 271 MB read 363 MB when
+  // forked from a process holding a renderer and 30 frames).
+  std::vector<RenderRun> runs;
+  std::vector<Baseline> render_only, encode_only;
+  for (int i = 0; i < opt.runs; ++i) {
+    std::fprintf(stderr, "crashreel-bench: round %d/%d: render %d frames", i + 1, opt.runs, n);
+    runs.push_back(MeasureRender(crashreel, generated.scene, dir.path / "movie.mp4", n, extra));
+    std::fprintf(stderr, " %.1f fps; render only", runs.back().loop_fps);
+    render_only.push_back(RunBaseline(self, "render", generated.scene, opt.no_aa, n));
+    std::fprintf(stderr, " %.1f fps; encode only", render_only.back().t.fps);
+    encode_only.push_back(RunBaseline(self, "encode", generated.scene, opt.no_aa, n));
+    std::fprintf(stderr, " %.1f fps\n", encode_only.back().t.fps);
+  }
+  std::fprintf(stderr, "crashreel-bench: memory run (%d frames)\n", long_n);
+  const RenderRun long_run =
+      MeasureRender(crashreel, generated.scene, dir.path / "long.mp4", long_n, extra);
 
-  // 2. The pipeline, a fresh process per run. These run before anything big is loaded here: a
-  // forked child's ru_maxrss also counts pages it inherited from this process until exec
-  // (measured: 271 MB became 363 MB when forked after the baselines).
+  bool all_ok = true;
   const double self_rss = SelfRssMb();
-  std::printf("\ncrashreel render to MP4, %d frames, one process per run (this process: %.0f MB)\n",
-              n, self_rss);
+  std::printf("\ncrashreel render to MP4, one process per run (this process: %.0f MB)\n", self_rss);
   std::printf("  %-6s %7s %9s %9s %7s %6s %7s %8s %8s %7s\n", "run", "wall s", "fps wall",
               "fps loop", "CPU s", "cores", "others", "start s", "peak MB", "MP4 MB");
   auto print_run = [&](const std::string& label, const RenderRun& r) {
@@ -672,105 +745,79 @@ int Main(int argc, char** argv) {
     std::printf("  %-6s %7.2f %9.1f %9.1f %7.2f %6.2f %7.2f %8.2f %8.1f %7.2f\n", label.c_str(),
                 r.child.wall_s, r.wall_fps(), r.loop_fps, r.cpu_s(), r.child.cores(),
                 r.child.others_cores(), startup, r.child.max_rss_mb, r.file_mb);
-    std::fflush(stdout);
-    report_problem(r);
+    if (!r.ok) {
+      std::printf("  PROBLEM: %s\n", r.problem.c_str());
+      all_ok = false;
+    }
   };
-  std::vector<RenderRun> runs;
-  for (int i = 0; i < opt.runs; ++i) {
-    std::fprintf(stderr, "crashreel-bench: render run %d/%d (%d frames)\n", i + 1, opt.runs, n);
-    runs.push_back(MeasureRender(crashreel, generated.scene, dir.path / "movie.mp4", n, extra));
-    print_run(std::to_string(i + 1), runs.back());
-  }
-  std::vector<double> wall_fps, loop_fps, rss, cpu_per_frame, startup;
-  for (const RenderRun& r : runs) {
+  std::vector<double> wall_fps, loop_fps, rss, cpu_per_frame, startup, others;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const RenderRun& r = runs[i];
+    print_run(std::to_string(i + 1), r);
     wall_fps.push_back(r.wall_fps());
     loop_fps.push_back(r.loop_fps);
     rss.push_back(r.child.max_rss_mb);
     cpu_per_frame.push_back(1e3 * r.cpu_s() / n);
     startup.push_back(r.loop_fps > 0 ? r.child.wall_s - n / r.loop_fps : 0);
+    others.push_back(r.child.others_cores());
   }
   const double wall_fps_median = Median(wall_fps), loop_fps_median = Median(loop_fps);
-  std::printf("  %-6s %7s %9.1f %9.1f %7s %6s %7s %8.2f %8.1f   (CPU %.1f ms/frame)\n", "median",
-              "", wall_fps_median, loop_fps_median, "", "", "", Median(startup), Median(rss),
-              Median(cpu_per_frame));
-
-  // 3. Memory at 10x the frames (same scene, ten times the slowdown).
-  std::fprintf(stderr, "crashreel-bench: memory run (%d frames)\n", long_n);
-  const RenderRun long_run =
-      MeasureRender(crashreel, generated.scene, dir.path / "long.mp4", long_n, extra);
+  std::printf(
+      "  %-6s %7s %9.1f %9.1f %7s %6s %7.2f %8.2f %8.1f   %d frames each; CPU %.1f "
+      "ms/frame\n",
+      "median", "", wall_fps_median, loop_fps_median, "", "", Median(others), Median(startup),
+      Median(rss), n, Median(cpu_per_frame));
   print_run(std::to_string(long_n) + "f", long_run);
+  std::printf(
+      "  (fps wall: frames / process wall time; fps loop: the CLI's own figure, after\n"
+      "   loading and framing; cores: its CPU / wall; others: cores other processes\n"
+      "   kept busy meanwhile)\n");
+
   const double rss_short = *std::max_element(rss.begin(), rss.end());
   const double rss_ratio = long_run.child.max_rss_mb / rss_short;
   std::printf("\npeak memory  %d frames: %.1f MB (max of %d run(s)), %d frames: %.1f MB\n", n,
               rss_short, opt.runs, long_n, long_run.child.max_rss_mb);
   std::printf("             ratio %.3f (target: within 10 %%: %s)\n", rss_ratio,
               std::abs(rss_ratio - 1) <= 0.10 ? "met" : "NOT met");
-  std::fflush(stdout);
 
-  // 4. Baselines, in this process.
-  std::fprintf(stderr, "crashreel-bench: baselines\n");
-  cli::LoadedScene scene = cli::LoadSceneFiles(generated.scene);
-  if (opt.no_aa) scene.spec.output.antialias = false;
-  const cli::Timeline timeline = scene.timeline();
-  if (timeline.FrameCount() != n) throw Error("internal: the scene's timeline is not N frames");
-  SceneRenderer renderer(scene);
-  const std::string gl = renderer.Description();
-  std::printf("\nbaselines in this process (%s; %s, x264 %s crf %d)\n", gl.c_str(),
-              scene.spec.output.antialias ? "4x MSAA" : "no AA", scene.spec.output.preset.c_str(),
-              scene.spec.output.crf);
-  std::vector<Throughput> render_only, encode_only;
-  for (int i = 0; i < opt.runs; ++i) render_only.push_back(RenderOnly(renderer, timeline, n));
-  std::vector<Image> ring;
-  for (std::int64_t k = 0; k < std::min<std::int64_t>(n, 30); ++k)
-    ring.push_back(renderer.Draw(timeline.TimeOf(k)));
-  VideoSettings settings;
-  settings.width = scene.spec.output.width;
-  settings.height = scene.spec.output.height;
-  settings.fps = scene.spec.output.fps;
-  settings.crf = scene.spec.output.crf;
-  settings.preset = scene.spec.output.preset;
-  for (int i = 0; i < opt.runs; ++i)
-    encode_only.push_back(EncodeOnly(ring, settings, dir.path / "encode.mp4", n));
-  auto medians = [](const std::vector<Throughput>& v) {
-    std::vector<double> fps, cpu_ms, others;
-    for (const auto& t : v) {
-      fps.push_back(t.fps);
-      cpu_ms.push_back(t.cpu_ms_per_frame);
-      others.push_back(t.others_cores);
+  auto medians = [](const std::vector<Baseline>& v) {
+    std::vector<double> fps, cpu_ms, load;
+    for (const auto& b : v) {
+      fps.push_back(b.t.fps);
+      cpu_ms.push_back(b.t.cpu_ms_per_frame);
+      load.push_back(b.t.others_cores);
     }
-    return Throughput{Median(fps), Median(cpu_ms), Median(others)};
+    return Throughput{Median(fps), Median(cpu_ms), Median(load)};
   };
-  auto list = [](const std::vector<Throughput>& v) {
+  auto list = [](const std::vector<Baseline>& v) {
     std::string s;
-    for (const auto& t : v) s += (s.empty() ? "" : " ") + Format("%.1f", t.fps);
+    for (const auto& b : v) s += (s.empty() ? "" : " ") + Format("%.1f", b.t.fps);
     return s;
   };
+  const std::string gl = render_only.front().gl;
   const Throughput r = medians(render_only), e = medians(encode_only);
   const double bound = 1 / (1 / r.fps + 1 / e.fps);
   const double cpu_bound =
       1e3 * static_cast<double>(nproc) / (r.cpu_ms_per_frame + e.cpu_ms_per_frame);
-  std::vector<double> pipeline_others;
-  for (const RenderRun& run : runs) pipeline_others.push_back(run.child.others_cores());
-  std::printf("  %-36s %7s %13s %7s   %s\n", "", "fps", "CPU ms/frame", "others", "runs (fps)");
-  std::printf("  %-36s %7.1f %13.2f %7.2f   %s\n", "render only (draw + readback)", r.fps,
+  std::printf("\nbaselines, %d frames, one process each (%s; %s, x264 veryfast crf 18)\n", n,
+              gl.c_str(), opt.no_aa ? "no AA" : "4x MSAA");
+  std::printf("  %-38s %7s %13s %7s   %s\n", "", "fps", "CPU ms/frame", "others", "runs (fps)");
+  std::printf("  %-38s %7.1f %13.2f %7.2f   %s\n", "render only (draw + readback)", r.fps,
               r.cpu_ms_per_frame, r.others_cores, list(render_only).c_str());
-  std::printf("  %-36s %7.1f %13.2f %7.2f   %s (ring of %zu frames)\n",
-              "encode only (OpenFrameSink)", e.fps, e.cpu_ms_per_frame, e.others_cores,
-              list(encode_only).c_str(), ring.size());
-  std::printf("  %-36s %7.1f\n", "two-core bound 1/(1/render + 1/encode)", bound);
-  std::printf("  %-36s %7.1f\n", "CPU bound nproc/(render + encode CPU)", cpu_bound);
-  std::printf("  %-36s %7.1f %13.2f %7.2f   %.0f %% of the two-core bound\n",
-              "pipeline: crashreel render, loop", loop_fps_median, Median(cpu_per_frame),
-              Median(pipeline_others), 100 * loop_fps_median / bound);
-  std::printf(
-      "  (CPU ms/frame counts every thread; others = cores other processes kept busy;\n"
-      "   the pipeline's CPU includes start-up)\n");
+  std::printf("  %-38s %7.1f %13.2f %7.2f   %s\n", "encode only (OpenFrameSink, 30-frame ring)",
+              e.fps, e.cpu_ms_per_frame, e.others_cores, list(encode_only).c_str());
+  std::printf("  %-38s %7.1f\n", "two-core bound 1/(1/render + 1/encode)", bound);
+  std::printf("  %-38s %7.1f\n", "CPU bound nproc/(render + encode CPU)", cpu_bound);
+  std::printf("  %-38s %7.1f %13.2f %7.2f   %.0f %% of the two-core bound\n",
+              "pipeline: crashreel render (loop)", loop_fps_median, Median(cpu_per_frame),
+              Median(others), 100 * loop_fps_median / bound);
+  std::printf("  (CPU ms/frame counts every thread; the pipeline's includes its start-up)\n");
 
   Figures f;
   f.Add("nproc", static_cast<double>(nproc), "%.0f");
   f.AddText("cpu_model", cpu);
   f.AddText("gl_renderer", gl);
-  f.Add("antialias", scene.spec.output.antialias ? 1 : 0, "%.0f");
+  f.Add("antialias", opt.no_aa ? 0 : 1, "%.0f");
   f.Add("triangles", static_cast<double>(generated.triangles), "%.0f");
   f.Add("frames", n, "%.0f");
   f.Add("runs", opt.runs, "%.0f");
@@ -782,15 +829,17 @@ int Main(int argc, char** argv) {
   f.Add("render_loop_fps_median", loop_fps_median);
   f.Add("render_startup_s_median", Median(startup), "%.3f");
   f.Add("render_cpu_ms_per_frame_median", Median(cpu_per_frame));
-  f.Add("render_others_cores_median", Median(pipeline_others));
+  f.Add("render_others_cores_median", Median(others));
   f.Add("peak_rss_mb_" + std::to_string(n), rss_short, "%.1f");
   f.Add("peak_rss_mb_" + std::to_string(long_n), long_run.child.max_rss_mb, "%.1f");
   f.Add("peak_rss_ratio", rss_ratio, "%.3f");
   f.Add("long_render_fps", long_run.wall_fps());
-  f.Add("renderonly_fps", r.fps);
+  f.Add("renderonly_fps_median", r.fps);
   f.Add("renderonly_cpu_ms_per_frame", r.cpu_ms_per_frame);
-  f.Add("encodeonly_fps", e.fps);
+  f.Add("renderonly_others_cores", r.others_cores);
+  f.Add("encodeonly_fps_median", e.fps);
   f.Add("encodeonly_cpu_ms_per_frame", e.cpu_ms_per_frame);
+  f.Add("encodeonly_others_cores", e.others_cores);
   f.Add("two_core_bound_fps", bound);
   f.Add("cpu_bound_fps", cpu_bound);
   f.Add("pipeline_vs_bound", loop_fps_median / bound, "%.3f");
