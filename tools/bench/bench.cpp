@@ -1,35 +1,42 @@
 // crashreel-bench: throughput and peak-memory figures of `crashreel render` on a synthetic scene.
-// It prints figures; it asserts nothing (there are no timed unit tests anywhere).
+// It prints figures and asserts nothing (there are no timed unit tests anywhere).
 //
-// usage: crashreel-bench [--quick] [--frames N] [--runs N] [--keep]
-//   --frames N  frames of the timed movies (default 300; --quick: 60)
-//   --runs N    runs of each timed figure, the median is reported (default 3; --quick: 1)
-//   --quick     smoke run: fewer frames and runs (under a minute on 2 cores)
-//   --no-aa     without 4x MSAA (passes --no-aa to crashreel; baselines alike)
-//   --keep      keep the temporary folder (scene, movies) and print its path
+// usage: crashreel-bench [--quick] [--frames N] [--runs N] [--no-aa] [--keep]
+//   --frames N  frames of each timed movie (default 300; --quick: 40)
+//   --runs N    rounds of timed runs; medians are reported (default 3; --quick: 1)
+//   --quick     smoke run: fewer frames and one round (about half a minute on 2 cores)
+//   --no-aa     without 4x MSAA (passes --no-aa to crashreel; the baselines alike)
+//   --keep      keep the temporary folder (scene files) and print its path
+// Typical use, from a Release build: build/crashreel-bench | tee bench.txt
 //
-// What it does, in order:
+// What it does:
 //   1. Writes into a temporary folder a 12-segment scene of about 100k triangles: 12 ellipsoids
 //      of 8320 triangles each (OBJ, metres), a pose CSV moving them smoothly over 0..1 s sampled
-//      at 1 ms, a sled track, a seat; 1280x720, shaded, the scene defaults otherwise (4x MSAA,
-//      x264 veryfast crf 18, 30 fps). The slowdown makes the run exactly N frames.
-//   2. Runs the real `crashreel render` (the executable next to this one) --runs times, each a
-//      fresh process (fork/exec), and reads wall time, CPU time and peak RSS (wait4's rusage).
-//      fps (wall) counts the whole process; fps (loop) is the CLI's own "N frames, ... fps
-//      rendered" line (the render+encode loop, after loading and framing).
-//   3. Runs it once more at 10 N frames (3000 by default) and compares peak RSS with the runs at
-//      N frames: streaming must keep memory flat (target: within 10 %).
-//   4. Baselines in this process, same scene and settings: render only (Renderer::Draw with
-//      readback, no encoding) and encode only (OpenFrameSink fed pre-rendered frames), then the
-//      two-core bound 1 / (1/render + 1/encode) next to the measured pipeline.
-//   The frame count of every movie is checked twice: the CLI's line and the MP4's own sample
-//   table (moov/trak/mdia/minf/stbl/stts, read here; no ffprobe needed).
+//      at 1 ms, a sled track and a seat; 1280x720, shaded, otherwise the scene defaults (4x
+//      MSAA, x264 veryfast crf 18, 30 fps). The slowdown makes the movie exactly N frames.
+//   2. Rounds of three measurements, each a fresh process (fork/exec, wall clock around it,
+//      wait4's rusage for CPU time and peak RSS), so a round's figures see the same machine:
+//      - the pipeline: the real `crashreel render SCENE -o OUT.mp4` (the executable next to this
+//        one). "fps wall" is frames / process wall time; "fps loop" is the CLI's own figure from
+//        its "N frames, ... fps rendered" line (the render+encode loop, after load and framing);
+//      - render only: this program re-executed as `--baseline-child render SCENE`: the Renderer
+//        drawing the same frames with readback, as the CLI's loop does, without encoding;
+//      - encode only: `--baseline-child encode SCENE`: OpenFrameSink fed N pre-rendered frames
+//        (a 30-frame ring played back and forth, copied per frame as the CLI hands frames over).
+//      Then the two-core bound 1 / (1/render + 1/encode) is printed next to the pipeline.
+//   3. One more pipeline run at 10 N frames (3000 by default): its peak RSS against the runs at
+//      N frames (streaming should keep memory flat: target within 10 %).
+//   Every movie's frame count is checked twice: the CLI's line and the MP4's own sample table
+//   (moov/trak/mdia/minf/stbl/stts, read here; no ffprobe).
+//   "others" is how many cores other processes kept busy meanwhile (/proc/stat minus our CPU):
+//   the machine is shared, and a figure taken next to someone's compiler is not comparable.
+//   This process stays small on purpose: a forked child's ru_maxrss also counts pages it
+//   inherited until exec (measured here: 271 MB read 363 MB when forked from a process that
+//   held a renderer and 30 frames).
 //
-// Output: a table on stdout, then one machine-readable line per figure, e.g.
-//   bench: render_fps_median=41.2
+// Output: tables on stdout, then one machine-readable line per figure, e.g.
+//   bench: render_fps_median=15.8
 // Progress goes to stderr. Exit code 0 when every run succeeded with the expected frame counts.
-//
-// Typical use (Release build): build/crashreel-bench | tee bench.txt
 #include <malloc.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -804,8 +811,8 @@ int Main(int argc, char** argv) {
   std::printf("  %-38s %7s %13s %7s   %s\n", "", "fps", "CPU ms/frame", "others", "runs (fps)");
   std::printf("  %-38s %7.1f %13.2f %7.2f   %s\n", "render only (draw + readback)", r.fps,
               r.cpu_ms_per_frame, r.others_cores, list(render_only).c_str());
-  std::printf("  %-38s %7.1f %13.2f %7.2f   %s\n", "encode only (OpenFrameSink, 30-frame ring)",
-              e.fps, e.cpu_ms_per_frame, e.others_cores, list(encode_only).c_str());
+  std::printf("  %-38s %7.1f %13.2f %7.2f   %s\n", "encode only (OpenFrameSink)", e.fps,
+              e.cpu_ms_per_frame, e.others_cores, list(encode_only).c_str());
   std::printf("  %-38s %7.1f\n", "two-core bound 1/(1/render + 1/encode)", bound);
   std::printf("  %-38s %7.1f\n", "CPU bound nproc/(render + encode CPU)", cpu_bound);
   std::printf("  %-38s %7.1f %13.2f %7.2f   %.0f %% of the two-core bound\n",
