@@ -43,7 +43,7 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <array>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -56,7 +56,6 @@
 #include <optional>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "io/video.hpp"
@@ -627,6 +626,10 @@ int BaselineChild(const Options& opt) {
   // the baselines would not be comparable with the CLI.
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   mallopt(M_TOP_PAD, 64 << 20);
+  // Frame-sized buffers (3.7 MB at 720p) from the heap, as they come in crashreel (strace: no
+  // frame-sized mmap there). Left to the heap's state, they were mmapped and munmapped here on
+  // every frame: ~900 page faults a frame, render-only at 39 fps against the pipeline's 66.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
   cli::LoadedScene scene = cli::LoadSceneFiles(opt.baseline_scene);
   if (opt.no_aa) scene.spec.output.antialias = false;
   const cli::Timeline timeline = scene.timeline();
