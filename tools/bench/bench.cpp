@@ -2,9 +2,9 @@
 // It prints figures and asserts nothing (there are no timed unit tests anywhere).
 //
 // usage: crashreel-bench [--quick] [--frames N] [--runs N] [--no-aa] [--keep]
-//   --frames N  frames of each timed movie (default 300; --quick: 40)
+//   --frames N  frames of each timed movie (default 300; --quick: 24)
 //   --runs N    rounds of timed runs; medians are reported (default 3; --quick: 1)
-//   --quick     smoke run: fewer frames and one round (about half a minute on 2 cores)
+//   --quick     smoke run: 24 frames, one round (20-50 s on 2 cores, busy or not)
 //   --no-aa     without 4x MSAA (passes --no-aa to crashreel; the baselines alike)
 //   --keep      keep the temporary folder (scene files) and print its path
 // Typical use, from a Release build: build/crashreel-bench | tee bench.txt
@@ -127,7 +127,7 @@ Options ParseOptions(int argc, char** argv) {
     }
   }
   if (o.quick) {
-    o.frames = 40;
+    o.frames = 24;
     o.runs = 1;
   }
   if (frames) o.frames = *frames;
