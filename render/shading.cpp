@@ -1,5 +1,6 @@
 #include "render/shading.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -59,7 +60,24 @@ ShadingMesh PrepareShading(const Mesh& mesh, double crease_deg) {
 
   const float cos_crease = static_cast<float>(std::cos(crease_deg * kDegToRad));
   ShadingMesh out;
-  out.corners.reserve(nt * 3);
+  out.triangle_indices.reserve(nt * 3);
+  struct CornerKey {
+    std::uint32_t point;
+    std::array<float, 3> normal;
+    bool operator==(const CornerKey&) const = default;
+  };
+  struct CornerHash {
+    std::size_t operator()(const CornerKey& k) const {
+      std::size_t h = k.point;
+      for (float f : k.normal) {
+        std::uint32_t u;
+        std::memcpy(&u, &f, 4);
+        h = h * 1000003u ^ u;
+      }
+      return h;
+    }
+  };
+  std::unordered_map<CornerKey, std::uint32_t, CornerHash> vertex_of;
   for (std::size_t f = 0; f < nt; ++f) {
     for (auto i : mesh.triangles[f]) {
       Eigen::Vector3f sum = Eigen::Vector3f::Zero();
@@ -71,8 +89,14 @@ ShadingMesh PrepareShading(const Mesh& mesh, double crease_deg) {
       }
       if (sum.squaredNorm() == 0) sum = unit_normal[f];
       const Eigen::Vector3f n = sum.squaredNorm() > 0 ? sum.normalized() : Eigen::Vector3f::UnitZ();
-      const Eigen::Vector3f& p = mesh.positions[i];
-      out.corners.push_back({{p.x(), p.y(), p.z()}, {n.x(), n.y(), n.z()}});
+      const CornerKey key{weld[i], {n.x(), n.y(), n.z()}};
+      const auto [it, inserted] =
+          vertex_of.try_emplace(key, static_cast<std::uint32_t>(out.vertices.size()));
+      if (inserted) {
+        const Eigen::Vector3f& p = mesh.positions[weld[i]];
+        out.vertices.push_back({{p.x(), p.y(), p.z()}, key.normal});
+      }
+      out.triangle_indices.push_back(it->second);
     }
   }
 

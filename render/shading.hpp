@@ -19,10 +19,13 @@ struct ShadingVertex {
 };
 
 struct ShadingMesh {
-  std::vector<ShadingVertex> corners;        ///< 3 per triangle, in triangle order
-  std::vector<std::array<float, 3>> points;  ///< edge end points (welded positions)
-  std::vector<std::uint32_t> edge_indices;   ///< pairs into points: face outline edges
-  std::vector<std::uint32_t> line_indices;   ///< pairs into points: lines of no face
+  /// Unique (position, normal) pairs: corners of smooth surfaces share one vertex, so the
+  /// vertex stage (llvmpipe's main cost) runs once per vertex, not once per corner.
+  std::vector<ShadingVertex> vertices;
+  std::vector<std::uint32_t> triangle_indices;  ///< 3 per triangle, into vertices
+  std::vector<std::array<float, 3>> points;     ///< edge end points (welded positions)
+  std::vector<std::uint32_t> edge_indices;      ///< pairs into points: face outline edges
+  std::vector<std::uint32_t> line_indices;      ///< pairs into points: lines of no face
 };
 
 /// `crease_deg`: faces meeting at a sharper angle keep a hard edge.

@@ -96,8 +96,8 @@ GLuint Link(const char* vertex, const char* fragment) {
 }
 
 struct GpuMesh {
-  GLuint surface_vao = 0, surface_vbo = 0;
-  GLsizei corners = 0;
+  GLuint surface_vao = 0, surface_vbo = 0, surface_ebo = 0;
+  GLsizei corners = 0;  // triangle indices
   GLuint line_vao = 0, line_vbo = 0, line_ebo = 0;
   GLsizei edge_count = 0;  // indices of face outline edges, first in the element buffer
   GLsizei line_count = 0;  // indices of free lines, after them
@@ -221,15 +221,19 @@ std::size_t Renderer::AddMesh(const Mesh& mesh) {
   glBindVertexArray(g.surface_vao);
   glGenBuffers(1, &g.surface_vbo);
   glBindBuffer(GL_ARRAY_BUFFER, g.surface_vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.corners.size() * sizeof(ShadingVertex)),
-               s.corners.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.vertices.size() * sizeof(ShadingVertex)),
+               s.vertices.data(), GL_STATIC_DRAW);
+  glGenBuffers(1, &g.surface_ebo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.surface_ebo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.triangle_indices.size() * 4),
+               s.triangle_indices.data(), GL_STATIC_DRAW);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(ShadingVertex),
                         reinterpret_cast<void*>(offsetof(ShadingVertex, position)));
   glEnableVertexAttribArray(1);
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(ShadingVertex),
                         reinterpret_cast<void*>(offsetof(ShadingVertex, normal)));
-  g.corners = static_cast<GLsizei>(s.corners.size());
+  g.corners = static_cast<GLsizei>(s.triangle_indices.size());
 
   std::vector<std::uint32_t> indices = s.edge_indices;
   indices.insert(indices.end(), s.line_indices.begin(), s.line_indices.end());
@@ -285,7 +289,7 @@ void Renderer::Draw(const DrawList& list, Image* out) {
       const Eigen::Vector3f c = unlit ? bg : item.color;
       glUniform3f(m.s_color, c.x(), c.y(), c.z());
       glBindVertexArray(g.surface_vao);
-      glDrawArrays(GL_TRIANGLES, 0, g.corners);
+      glDrawElements(GL_TRIANGLES, g.corners, GL_UNSIGNED_INT, nullptr);
     }
   };
   // Face edges (wireframe, hidden-line) and free lines (every mode).

@@ -65,6 +65,7 @@
 #include "sim/kinematics/units.hpp"
 #include "tools/assetgen/primitives.hpp"
 #include "tools/assetgen/writers.hpp"
+#include "tools/crashreel/render_setup.hpp"
 #include "tools/crashreel/scene_setup.hpp"
 
 namespace crashreel::bench {
@@ -251,7 +252,7 @@ GeneratedScene WriteScene(const fs::path& dir, double slowdown) {
   for (const SegmentShape& s : Shapes()) {
     const assetgen::PolyMesh mesh = assetgen::Ellipsoid(s.semi, kSlices, kStacks);
     assetgen::WriteText((dir / (std::string(s.name) + ".obj")).string(),
-                        assetgen::ObjText(mesh, std::string(s.name) + ", metres"));
+                        assetgen::ObjText({{s.name, mesh}}, std::string(s.name) + ", metres"));
     occupant += "  " + std::string(s.name) + ": { geometry: " + s.name + ".obj, color: \"" +
                 s.color + "\" }\n";
     g.triangles += mesh.TriangleCount();
@@ -265,7 +266,8 @@ GeneratedScene WriteScene(const fs::path& dir, double slowdown) {
   assetgen::PolyMesh back = assetgen::Box({0.05, 0.23, 0.33});
   back.Transform({Eigen::Vector3d(-0.08, 0, -0.78), Eigen::Quaterniond::Identity()});
   seat.Append(back);
-  assetgen::WriteText((dir / "seat.obj").string(), assetgen::ObjText(seat, "seat, metres"));
+  assetgen::WriteText((dir / "seat.obj").string(),
+                      assetgen::ObjText({{"seat", seat}}, "seat, metres"));
   g.triangles += seat.TriangleCount();
 
   // Poses: every segment slides forward and pitches smoothly, each at its own phase, so the
@@ -538,31 +540,24 @@ Throughput Time(std::int64_t n, Body body) {
 class SceneRenderer {
  public:
   explicit SceneRenderer(const cli::LoadedScene& scene)
-      : scene_(scene),
-        renderer_({scene.spec.output.width, scene.spec.output.height, scene.spec.output.antialias}),
-        camera_(scene.Camera()),
-        style_(scene.style()) {
-    for (const Mesh& mesh : scene.meshes) renderer_.AddMesh(mesh);
-  }
-  // As the CLI's render loop: draw list, draw, read back into a fresh Image.
-  Image Draw(double t) {
+      : setup_(cli::PrepareRender(scene)), renderer_(setup_) {}
+  // As the CLI's render loop: draw list, draw, overlays, read back into a fresh Image.
+  Image Draw(double t, std::int64_t frame) {
     Image image;
-    renderer_.Draw(render::BuildDrawList(scene_.model, t, scene_.frame(), camera_, style_), &image);
+    renderer_.Draw(t, frame, &image);
     return image;
   }
   std::string Description() const { return renderer_.Description(); }
 
  private:
-  const cli::LoadedScene& scene_;
-  render::Renderer renderer_;
-  render::Camera camera_;
-  render::Style style_;
+  cli::RenderSetup setup_;
+  cli::FrameRenderer renderer_;
 };
 
 Throughput RenderOnly(SceneRenderer& renderer, const cli::Timeline& timeline, std::int64_t n) {
   return Time(n, [&] {
     for (std::int64_t k = 0; k < n; ++k) {
-      Image image = renderer.Draw(timeline.TimeOf(k));
+      Image image = renderer.Draw(timeline.TimeOf(k), k);
       if (image.rgba.empty()) throw Error("internal: empty frame");
     }
   });
@@ -641,7 +636,7 @@ int BaselineChild(const Options& opt) {
   } else {
     std::vector<Image> ring;
     for (std::int64_t k = 0; k < std::min<std::int64_t>(n, 30); ++k)
-      ring.push_back(renderer.Draw(timeline.TimeOf(k)));
+      ring.push_back(renderer.Draw(timeline.TimeOf(k), k));
     VideoSettings settings;
     settings.width = scene.spec.output.width;
     settings.height = scene.spec.output.height;

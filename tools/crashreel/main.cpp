@@ -13,6 +13,9 @@ int main(int argc, char** argv) {
   // kernel and fault them in again (measured 21 -> 83 fps at 720p, rendering-notes.md).
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   mallopt(M_TOP_PAD, 64 << 20);
+  // Setting the two above switches off glibc's adaptive mmap threshold, so each frame's buffer
+  // (3.7 MB at 720p) would be mapped and faulted in afresh; keep such buffers in the heap.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
   struct sigaction action = {};
   action.sa_handler = [](int) { crashreel::cli::g_interrupted = true; };
   sigaction(SIGINT, &action, nullptr);

@@ -37,6 +37,7 @@ class FrameRenderer {
   ~FrameRenderer();
   /// The picture at time t; `frame` is the movie frame number shown when the overlay asks.
   void Draw(double t, std::int64_t frame, Image* out);
+  std::string Description() const { return renderer_->Description(); }
 
  private:
   const RenderSetup& setup_;
