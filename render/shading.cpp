@@ -79,6 +79,7 @@ ShadingMesh PrepareShading(const Mesh& mesh, double crease_deg) {
   };
   std::unordered_map<CornerKey, std::uint32_t, CornerHash> vertex_of;
   for (std::size_t f = 0; f < nt; ++f) {
+    if (unit_normal[f].squaredNorm() == 0) continue;  // zero area: nothing to draw or light
     for (auto i : mesh.triangles[f]) {
       Eigen::Vector3f sum = Eigen::Vector3f::Zero();
       for (auto g : faces_at[weld[i]]) {

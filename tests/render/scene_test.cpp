@@ -20,7 +20,8 @@ Model TwoSampleModel() {
   sled.times = {0, 1};
   sled.poses = {Pose::FromBryant({0, 0, 0}, {}), Pose::FromBryant({10, 0, 0}, {0, 0, kPi / 2})};
   m.sled = sled;
-  m.bodies.push_back({"head", 0, Anchor::kSegment, "head", Pose::FromBryant({0.1, 0, 0}, {}), {1, 0, 0}});
+  m.bodies.push_back(
+      {"head", 0, Anchor::kSegment, "head", Pose::FromBryant({0.1, 0, 0}, {}), {1, 0, 0}});
   m.bodies.push_back({"seat", 0, Anchor::kSled, "", Pose::FromBryant({0, 0, 0.5}, {}), {0, 1, 0}});
   m.bodies.push_back({"wall", 0, Anchor::kGround, "", Pose::FromBryant({20, 0, 0}, {}), {0, 0, 1}});
   return m;
@@ -33,7 +34,8 @@ TEST(SceneBuilding, BodyPosesInBothFrames) {
   // pitched 45 deg; the offset is 0.1 m along the head's own x.
   const Eigen::Matrix3d r_sled = BryantToMatrix({0, 0, kPi / 4});
   const Eigen::Matrix3d r_head = BryantToMatrix({0, kPi / 4, 0});
-  const Eigen::Vector3d head_in_sled = Eigen::Vector3d(1.5, 0, -1) + r_head * Eigen::Vector3d(0.1, 0, 0);
+  const Eigen::Vector3d head_in_sled =
+      Eigen::Vector3d(1.5, 0, -1) + r_head * Eigen::Vector3d(0.1, 0, 0);
   EXPECT_TRUE(m.BodyPose(m.bodies[0], t, Frame::kSled).p.isApprox(head_in_sled, 1e-12));
   EXPECT_TRUE(m.BodyPose(m.bodies[0], t, Frame::kGround)
                   .p.isApprox(Eigen::Vector3d(5, 0, 0) + r_sled * head_in_sled, 1e-12));
@@ -42,8 +44,9 @@ TEST(SceneBuilding, BodyPosesInBothFrames) {
                   .isApprox(r_sled * r_head, 1e-12));
   // Sled-attached: fixed in the sled view, carried in the ground view.
   EXPECT_TRUE(m.BodyPose(m.bodies[1], t, Frame::kSled).p.isApprox(Eigen::Vector3d(0, 0, 0.5)));
-  EXPECT_TRUE(m.BodyPose(m.bodies[1], t, Frame::kGround)
-                  .p.isApprox(Eigen::Vector3d(5, 0, 0) + r_sled * Eigen::Vector3d(0, 0, 0.5), 1e-12));
+  EXPECT_TRUE(
+      m.BodyPose(m.bodies[1], t, Frame::kGround)
+          .p.isApprox(Eigen::Vector3d(5, 0, 0) + r_sled * Eigen::Vector3d(0, 0, 0.5), 1e-12));
   // Ground-attached: fixed in the ground view, moving backwards through the sled view.
   EXPECT_TRUE(m.BodyPose(m.bodies[2], t, Frame::kGround).p.isApprox(Eigen::Vector3d(20, 0, 0)));
   EXPECT_TRUE(m.BodyPose(m.bodies[2], t, Frame::kSled)

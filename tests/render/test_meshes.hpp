@@ -37,9 +37,12 @@ inline Mesh Ellipsoid(const Eigen::Vector3f& centre, const Eigen::Vector3f& r, i
                       int stacks = 12) {
   Mesh m;
   const float pi = 3.14159265f;
+  // Exact poles and a closed seam, so that shared points weld.
   auto at = [&](int i, int j) {
+    if (j == 0) return Eigen::Vector3f(centre.x(), centre.y(), centre.z() + r.z());
+    if (j == stacks) return Eigen::Vector3f(centre.x(), centre.y(), centre.z() - r.z());
     const float theta = pi * static_cast<float>(j) / static_cast<float>(stacks);
-    const float phi = 2 * pi * static_cast<float>(i) / static_cast<float>(slices);
+    const float phi = 2 * pi * static_cast<float>(i % slices) / static_cast<float>(slices);
     return Eigen::Vector3f(centre.x() + r.x() * std::sin(theta) * std::cos(phi),
                            centre.y() + r.y() * std::sin(theta) * std::sin(phi),
                            centre.z() + r.z() * std::cos(theta));
