@@ -56,7 +56,7 @@ TEST(Shading, FlippedNeighbourSmoothsLikeAConsistentOne) {
     std::sort(nx.begin(), nx.end());
     // A flipped face's corners get the same normal negated: one |n.x| per fold point.
     nx.erase(
-        std::unique(nx.begin(), nx.end(), [](float a, float b) { return std::abs(a - b) < 1e-6f; }),
+        std::unique(nx.begin(), nx.end(), [](float u, float w) { return std::abs(u - w) < 1e-6f; }),
         nx.end());
     return nx;
   };
