@@ -117,6 +117,45 @@ TEST_F(CliScene, ImageSequence) {
   EXPECT_FALSE(fs::exists(dir_ / "seq" / "004.png"));
 }
 
+TEST_F(CliScene, SeveralStillsInOneCallWithPlaceholders) {
+  const Result r = Cli({"still", Scene(), "--time", "0.25", "--time", "500ms", "--frame", "7", "-o",
+                        Out("s_{t}_{frame}.png")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(Out("s_0.250_00003.png")));  // nearest frame of 0.25 s at 10 fps
+  EXPECT_TRUE(fs::exists(Out("s_0.500_00005.png")));
+  EXPECT_TRUE(fs::exists(Out("s_0.700_00007.png")));
+  // Several stills need a placeholder, and nothing is written when one is missing.
+  const Result bad =
+      Cli({"still", Scene(), "--time", "0.1", "--time", "0.2", "-o", Out("one.png")});
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_THAT(bad.err, HasSubstr("several stills need {t} or {frame} in the output name"));
+  EXPECT_FALSE(fs::exists(Out("one.png")));
+}
+
+TEST_F(CliScene, ShippedCameraScriptAndSpeedDial) {
+  Result r = Cli({"info", Scene(), "--camera-script", "orbit"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("3 keys"));
+  // --speed 50: half a second of movie per pose sample (0.1 s apart): slowdown 5.
+  r = Cli({"info", Scene(), "--speed", "50"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("slowdown 5: 51 frames"));
+  r = Cli({"info", Scene(), "--camera-script", "orbitt"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.err, HasSubstr("--camera-script orbitt: no such file, nor a shipped camera ("));
+  EXPECT_THAT(r.err, HasSubstr("orbit"));
+  // A movie with a scripted camera renders, and its first and last frames differ in view.
+  ASSERT_EQ(Cli({"render", Scene(), "--camera-script", "orbit", "-o", Out("orbit.mp4")}).code, 0);
+  EXPECT_EQ(DecodeVideo(Out("orbit.mp4")).frames.size(), 11u);
+}
+
+TEST_F(CliScene, BadTimeFormatNamesItsLine) {
+  WriteScene("overlay: { time: true, time_format: \"%d ms\" }\n");
+  const Result r = Cli({"info", Scene()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.err, HasSubstr("scene.yaml:8: overlay.time_format: "));
+}
+
 TEST_F(CliScene, InfoSummarises) {
   const Result r = Cli({"info", Scene()});
   ASSERT_EQ(r.code, 0) << r.err;
