@@ -29,6 +29,9 @@ endfunction()
 file(GLOB kinematics_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/kinematics/*_test.cpp)
 crashreel_test_suite(kinematics_tests SOURCES ${kinematics_tests} LIBS crashreel_kinematics)
 
+file(GLOB injury_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/injury/*_test.cpp)
+crashreel_test_suite(injury_tests SOURCES ${injury_tests} LIBS crashreel_injury)
+
 file(GLOB io_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/*_test.cpp)
 crashreel_test_suite(io_tests SOURCES ${io_tests} LIBS crashreel_io PkgConfig::LIBAV)
 
