@@ -18,3 +18,7 @@ add_library(crashreel_assetgen assetgen/primitives.cpp assetgen/writers.cpp asse
 target_link_libraries(crashreel_assetgen PUBLIC crashreel_kinematics PRIVATE crashreel_warnings)
 add_executable(crashreel-assetgen assetgen/main.cpp)
 target_link_libraries(crashreel-assetgen PRIVATE crashreel_assetgen crashreel_warnings)
+
+# HIC36 timing against the exhaustive search: `build/crashreel-injury-bench`.
+add_executable(crashreel-injury-bench bench/injury_bench.cpp)
+target_link_libraries(crashreel-injury-bench PRIVATE crashreel_injury crashreel_warnings)
