@@ -18,6 +18,7 @@
 #include "render/renderer.hpp"
 #include "sim/kinematics/error.hpp"
 #include "tools/crashreel/args.hpp"
+#include "tools/crashreel/injury_commands.hpp"
 #include "tools/crashreel/render_setup.hpp"
 #include "tools/crashreel/scene_setup.hpp"
 
@@ -38,6 +39,24 @@ constexpr const char* kUsage =
     "  still SCENE.yaml --time T -o OUT.png report still at simulation time T (or --frame N);\n"
     "                                       several --time/--frame with {t} or {frame} in OUT\n"
     "  info SCENE.yaml                      validate and summarise the scene\n"
+    "\n"
+    "injury criteria (channel CSV: time_s, then <name>_<unit> columns; README):\n"
+    "  hic FILE.csv                         HIC of the head resultant (head_ax/ay/az), or of\n"
+    "      [--column C | --columns X,Y,Z]   one channel or the resultant of two or three\n"
+    "      [--window 15|36|none|MS]         window limit (default 36; none with --from/--to)\n"
+    "      [--from T0] [--to T1]            search inside an interval (FAR: head contact)\n"
+    "      [--cfc 60|180|600|1000] [--iso6487]  SAE J211 filter first (ISO 6487 constant)\n"
+    "      [--json]                         {\"hic\", \"t1\", \"t2\", \"window_ms\"}\n"
+    "  criteria CHANNELS.csv                every criterion the channel names allow: head HIC,\n"
+    "      [--from T0 --to T1] [--no-filter] SI, 3 ms clips; chest clips; DRI; lumbar, strap,\n"
+    "      [--json]                         femur loads; FAR 25.562/23.562 pass/fail\n"
+    "  padding --speed V | --speeds A:B:STEP  head strike on linear padding (half-sine):\n"
+    "      [--mass M]                       head mass, e.g. 10lb or 4.5kg (default 9.29lb)\n"
+    "      [--stiffness K]                  peak g, duration, crush, HIC of one padding\n"
+    "      [--table PADS.csv]               check name,stiffness_<u>,thickness_<u> rows\n"
+    "                                       (neither: allowable stiffness for the HIC limit)\n"
+    "      [--window 15|36|none|MS] [--hic-limit H] [--units us|si] [--csv]\n"
+    "      speeds in ft/s, m/s, km/h, mph; stiffness in lb/in, N/mm, kN/m, N/m\n"
     "\n"
     "overrides of scene keys (render, still, info):\n"
     "  --size WxH  --fps N  --slowdown K  --speed D (delay per pose sample, 1/100 s)\n"
@@ -441,7 +460,11 @@ int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     }
     if (command == "info") return Info(Parse(command, args, flags), out);
     if (command == "demo") return Demo(Parse(command, args, {{"--output", true}}), out);
-    std::vector<std::string_view> commands = {"demo", "render", "still", "info"};
+    if (command == "hic") return HicCommand(Parse(command, args, HicFlags()), out);
+    if (command == "criteria") return CriteriaCommand(Parse(command, args, CriteriaFlags()), out);
+    if (command == "padding") return PaddingCommand(Parse(command, args, PaddingFlags()), out);
+    std::vector<std::string_view> commands = {"demo", "render",   "still",  "info",
+                                              "hic",  "criteria", "padding"};
     std::string message = "unknown command '" + command + "'";
     if (const auto near = NearestWord(command, commands))
       message += " (did you mean '" + *near + "'?)";
