@@ -34,6 +34,7 @@ if(CRASHREEL_WERROR)
 endif()
 
 add_subdirectory(sim/kinematics)
+add_subdirectory(sim/dynamics)
 add_subdirectory(io)
 add_subdirectory(render)
 add_subdirectory(tools)

@@ -45,3 +45,7 @@ crashreel_test_suite(render_gl_tests IMAGES LABEL gl SOURCES ${render_gl_tests}
 file(GLOB tools_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*_test.cpp)
 crashreel_test_suite(tools_tests IMAGES LABEL gl SOURCES ${tools_tests}
                      LIBS crashreel_cli crashreel_assetgen PkgConfig::LIBAV)
+
+file(GLOB dynamics_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/dynamics/*_test.cpp)
+crashreel_test_suite(dynamics_tests SOURCES ${dynamics_tests}
+                     LIBS crashreel_dynamics crashreel_assetgen crashreel_io)

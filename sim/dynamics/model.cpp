@@ -1,0 +1,431 @@
+#include "sim/dynamics/model.hpp"
+
+#include <Eigen/Cholesky>
+#include <array>
+#include <cmath>
+
+#include "sim/kinematics/error.hpp"
+
+namespace crashreel::dynamics {
+
+using Eigen::Matrix2d;
+using Eigen::Vector2d;
+
+Matrix2d PitchMatrix(double theta) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  Matrix2d r;
+  r << c, s, -s, c;
+  return r;
+}
+
+namespace {
+
+using Jacobian = Eigen::Matrix<double, 2, kDofs>;
+
+Vector2d Xz(const Eigen::Vector3d& v) { return {v.x(), v.z()}; }
+// d/dθ of R(θ) v, written with r = R(θ) v: (r_z, −r_x).
+Vector2d Perp(const Vector2d& r) { return {r.y(), -r.x()}; }
+
+// 0 when loading (rate >= 0), rising smoothly to 1 as the unloading rate passes `speed`.
+double UnloadingBlend(double rate, double speed) {
+  if (rate >= 0) return 0;
+  const double s = std::min(1.0, -rate / speed);
+  return s * s * (3 - 2 * s);
+}
+
+}  // namespace
+
+double ForceLaw::Force(double d) const {
+  if (d <= 0) return 0;
+  if (kind == Kind::kExponential) return A * std::expm1(B * d);
+  return d * (k1 + d * (k2 + d * k3));
+}
+
+double ForceLaw::Energy(double d) const {
+  if (d <= 0) return 0;
+  if (kind == Kind::kExponential) return A * (std::expm1(B * d) / B - d);
+  return d * d * (k1 / 2 + d * (k2 / 3 + d * k3 / 4));
+}
+
+namespace {
+
+// Force of a compliant element at deflection d and deflection rate dd; `elastic` gets the
+// conservative part. Never pulls.
+double ElementForce(const ForceLaw& law, const Damping& damping, bool dissipation,
+                    double unloading_speed, double d, double dd, double* elastic) {
+  const double f = law.Force(d);
+  *elastic = f;
+  if (!dissipation) return f;
+  double force = f * (1 - damping.hysteresis * UnloadingBlend(dd, unloading_speed));
+  const double c = law.kind == ForceLaw::Kind::kExponential ? damping.viscous * std::exp(law.B * d)
+                                                            : damping.viscous;
+  force += c * dd;
+  return std::max(0.0, force);
+}
+
+}  // namespace
+
+struct OccupantModel::Kin {
+  std::vector<double> theta, omega;
+  std::vector<Vector2d> pos, vel, bias;
+  std::array<Vector2d, kDofs> origin;  // the point each rotational coordinate turns about
+
+  // ∂p/∂q of a point p (formulation frame) fixed to segment i.
+  Jacobian PointJacobian(const std::vector<int>& path, const Vector2d& p) const {
+    Jacobian j = Jacobian::Zero();
+    j(0, 0) = 1;
+    j(1, 1) = 1;
+    for (int k : path) j.col(k) = Perp(p - origin[k]);
+    return j;
+  }
+};
+
+OccupantModel::OccupantModel(std::vector<SegmentData> segments, Environment environment,
+                             ModelOptions options)
+    : segments_(std::move(segments)),
+      environment_(std::move(environment)),
+      options_(std::move(options)) {
+  CRASHREEL_ASSERT(segments_.size() == kDofs - 2);
+  const int n = static_cast<int>(segments_.size());
+  parent_.assign(n, -1);
+  path_.assign(n, {});
+  jp_.assign(n, Vector2d::Zero());
+  jc_.assign(n, Vector2d::Zero());
+  lateral_.assign(n, 0.0);
+  above_lumbar_.assign(n, false);
+  for (int i = 0; i < n; ++i) {
+    const SegmentData& s = segments_[i];
+    if (i == 0) {
+      CRASHREEL_ASSERT(s.parent.empty());
+      path_[0] = {2};
+      continue;
+    }
+    parent_[i] = SegmentIndex(s.parent);
+    CRASHREEL_ASSERT(parent_[i] >= 0 && parent_[i] < i);
+    path_[i] = path_[parent_[i]];
+    path_[i].push_back(Coordinate(i));
+    jp_[i] = Xz(s.joint_in_parent);
+    jc_[i] = Xz(s.joint_in_child);
+    lateral_[i] = lateral_[parent_[i]] + s.joint_in_parent.y() - s.joint_in_child.y();
+    above_lumbar_[i] = s.name == "upper_torso" || above_lumbar_[parent_[i]];
+  }
+  stop_time_ = options_.sled.StopTime();
+}
+
+int OccupantModel::SegmentIndex(const std::string& name) const {
+  for (std::size_t i = 0; i < segments_.size(); ++i)
+    if (segments_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+double OccupantModel::TotalMass() const {
+  double m = 0;
+  for (const auto& s : segments_) m += s.mass;
+  return m;
+}
+
+void OccupantModel::SetNeutral(const VectorQ& q) { neutral_ = q; }
+
+OccupantModel::Frame2 OccupantModel::SledFrame(double t) const {
+  Frame2 f;
+  const SledMotion& sled = options_.sled;
+  const double a = t >= stop_time_ ? 0.0 : -sled.pulse.Deceleration(t);
+  const Matrix2d r = PitchMatrix(sled.pitch);  // sled -> ground
+  const Vector2d g(0, options_.gravity);
+  if (options_.frame == ModelOptions::Frame::kSledFrame) {
+    f.gravity = r.transpose() * g;
+    f.pseudo = -(r.transpose() * Vector2d(a, 0));
+  } else {
+    const double tt = std::min(t, stop_time_);
+    f.r = r;
+    f.p = Vector2d(sled.initial_speed * tt - sled.pulse.DistanceLost(tt), 0);
+    f.v = Vector2d(t >= stop_time_ ? 0.0 : sled.initial_speed - sled.pulse.SpeedLost(t), 0);
+    f.gravity = g;
+  }
+  return f;
+}
+
+void OccupantModel::Kinematics(const VectorQ& q, const VectorQ& qd, Kin* k) const {
+  const int n = static_cast<int>(segments_.size());
+  k->theta.resize(n);
+  k->omega.resize(n);
+  k->pos.resize(n);
+  k->vel.resize(n);
+  k->bias.resize(n);
+  k->theta[0] = q[2];
+  k->omega[0] = qd[2];
+  k->pos[0] = Vector2d(q[0], q[1]);
+  k->vel[0] = Vector2d(qd[0], qd[1]);
+  k->bias[0] = Vector2d::Zero();
+  k->origin[2] = k->pos[0];
+  for (int i = 1; i < n; ++i) {
+    const int p = parent_[i], c = Coordinate(i);
+    k->theta[i] = k->theta[p] + q[c];
+    k->omega[i] = k->omega[p] + qd[c];
+    const Vector2d a = PitchMatrix(k->theta[p]) * jp_[i];  // parent centre -> joint
+    const Vector2d b = PitchMatrix(k->theta[i]) * jc_[i];  // segment centre -> joint
+    const Vector2d joint = k->pos[p] + a;
+    k->origin[c] = joint;
+    k->pos[i] = joint - b;
+    k->vel[i] = k->vel[p] + k->omega[p] * Perp(a) - k->omega[i] * Perp(b);
+    // R'' v = −R v for a planar rotation: the centripetal terms of the chain.
+    k->bias[i] = k->bias[p] - k->omega[p] * k->omega[p] * a + k->omega[i] * k->omega[i] * b;
+  }
+}
+
+double OccupantModel::JointTorque(int i, double angle, double rate, double* conservative) const {
+  const JointResistance& j = segments_[i].joint;
+  const double x = angle - neutral_[Coordinate(i)];
+  double spring = -j.linear * x;
+  const double excess = std::abs(x) - j.stop;
+  double stop = 0;
+  if (excess > 0) stop = -(x > 0 ? 1 : -1) * j.quadratic * excess * excess;
+  *conservative = spring + stop;
+  if (!options_.dissipation) return *conservative;
+  // Unloading: the excess shrinks (rate towards neutral).
+  const double opening = x > 0 ? rate : -rate;
+  stop *= 1 - j.dissipation * UnloadingBlend(opening, 0.05);
+  return spring + stop - j.viscous * rate;
+}
+
+void OccupantModel::Evaluate(double t, const VectorQ& q, const VectorQ& qd, Evaluation* out) const {
+  Kin k;
+  Kinematics(q, qd, &k);
+  const int n = static_cast<int>(segments_.size());
+  const Frame2 sled = SledFrame(t);
+  out->position = k.pos;
+  out->velocity = k.vel;
+  out->angle = k.theta;
+  out->rate = k.omega;
+  out->external_force.assign(n, Vector2d::Zero());
+  out->power_dissipative = 0;
+  out->power_external = 0;
+
+  Eigen::Matrix<double, kDofs, kDofs> m = Eigen::Matrix<double, kDofs, kDofs>::Zero();
+  VectorQ rhs = VectorQ::Zero();
+  std::vector<Jacobian> jac(n);
+  for (int i = 0; i < n; ++i) {
+    const SegmentData& s = segments_[i];
+    jac[i] = k.PointJacobian(path_[i], k.pos[i]);
+    m.noalias() += s.mass * jac[i].transpose() * jac[i];
+    for (int a : path_[i])
+      for (int b : path_[i]) m(a, b) += s.inertia(1, 1);
+    const Vector2d f = s.mass * (sled.gravity + sled.pseudo);
+    out->external_force[i] += f;
+    rhs.noalias() += jac[i].transpose() * (f - s.mass * k.bias[i]);
+    out->power_external += s.mass * sled.pseudo.dot(k.vel[i]);
+  }
+  // Joint torques act on their relative coordinates directly.
+  for (int i = 1; i < n; ++i) {
+    const int c = Coordinate(i);
+    double elastic = 0;
+    const double tau = JointTorque(i, q[c], qd[c], &elastic);
+    rhs[c] += tau;
+    out->power_dissipative += (tau - elastic) * qd[c];
+  }
+
+  const Environment& env = environment_;
+  out->contact_force.assign(env.contacts.size(), 0.0);
+  out->contact_deflection.assign(env.contacts.size(), 0.0);
+  out->contact_friction.assign(env.contacts.size(), 0.0);
+  out->contact_rate.assign(env.contacts.size(), 0.0);
+  out->sphere_force.assign(env.sphere_contacts.size(), 0.0);
+  out->sphere_deflection.assign(env.sphere_contacts.size(), 0.0);
+  out->belt_force.assign(env.belts.size(), 0.0);
+  out->belt_elongation.assign(env.belts.size(), 0.0);
+  if (options_.contacts) {
+    for (std::size_t c = 0; c < env.contacts.size(); ++c) {
+      const PlaneContact& pc = env.contacts[c];
+      const Surface& sf = env.surfaces[pc.surface];
+      const ContactEllipse& el = segments_[pc.segment].ellipses[pc.ellipse];
+      const int i = pc.segment;
+      // The ellipse in the sled frame.
+      const Matrix2d r_seg = sled.r.transpose() * PitchMatrix(k.theta[i]);
+      const Vector2d centre = sled.r.transpose() * (k.pos[i] - sled.p) + r_seg * Xz(el.centre);
+      const Matrix2d r_el = r_seg * PitchMatrix(el.pitch);
+      const Vector2d d = r_el.transpose() * (-sf.normal);  // deepest direction, ellipse axes
+      const Vector2d scaled(el.a * el.a * d.x(), el.c * el.c * d.y());
+      const double norm = std::sqrt(el.a * el.a * d.x() * d.x() + el.c * el.c * d.y() * d.y());
+      const Vector2d point = centre + r_el * (scaled / norm);
+      const double depth = (sf.origin - point).dot(sf.normal);
+      const double along = (point - sf.origin).dot(sf.tangent);
+      if (depth <= 0 || along < sf.s_min || along > sf.s_max) continue;
+      const Vector2d p_f = sled.p + sled.r * point;  // formulation frame
+      const Jacobian jp = k.PointJacobian(path_[i], p_f);
+      const Vector2d v_rel = sled.r.transpose() * (jp * qd - sled.v);
+      const double rate = -v_rel.dot(sf.normal), slip = v_rel.dot(sf.tangent);
+      double elastic = 0;
+      const double fn = ElementForce(sf.law, sf.damping, options_.dissipation,
+                                     options_.unloading_speed, depth, rate, &elastic);
+      double ft = 0;
+      if (options_.dissipation && sf.friction > 0)
+        ft = -sf.friction * fn * slip /
+             std::sqrt(slip * slip + options_.slip_speed * options_.slip_speed);
+      const Vector2d force = sled.r * (fn * sf.normal + ft * sf.tangent);
+      rhs.noalias() += jp.transpose() * force;
+      out->external_force[i] += force;
+      out->power_dissipative += -(fn - elastic) * rate + ft * slip;
+      out->contact_force[c] = fn;
+      out->contact_deflection[c] = depth;
+      out->contact_friction[c] = ft;
+      out->contact_rate[c] = rate;
+    }
+    for (std::size_t c = 0; c < env.sphere_contacts.size(); ++c) {
+      const SphereContact& sc = env.sphere_contacts[c];
+      const int a = sc.segment_a, b = sc.segment_b;
+      const Vector2d pa = k.pos[a] + PitchMatrix(k.theta[a]) * Xz(sc.centre_a);
+      const Vector2d pb = k.pos[b] + PitchMatrix(k.theta[b]) * Xz(sc.centre_b);
+      const Vector2d gap = pa - pb;
+      const double dist = gap.norm();
+      const double depth = sc.radius_a + sc.radius_b - dist;
+      if (depth <= 0 || dist <= 0) continue;
+      const Vector2d u = gap / dist;  // b -> a
+      const Jacobian ja = k.PointJacobian(path_[a], pa), jb = k.PointJacobian(path_[b], pb);
+      const double rate = -u.dot(ja * qd - jb * qd);
+      double elastic = 0;
+      const double fn = ElementForce(sc.law, sc.damping, options_.dissipation,
+                                     options_.unloading_speed, depth, rate, &elastic);
+      rhs.noalias() += ja.transpose() * (fn * u) - jb.transpose() * (fn * u);
+      out->external_force[a] += fn * u;
+      out->external_force[b] -= fn * u;
+      out->power_dissipative += -(fn - elastic) * rate;
+      out->sphere_force[c] = fn;
+      out->sphere_deflection[c] = depth;
+    }
+    for (std::size_t c = 0; c < env.belts.size(); ++c) {
+      const Belt& belt = env.belts[c];
+      const int i = belt.segment;
+      const Vector2d p = k.pos[i] + PitchMatrix(k.theta[i]) * Xz(belt.point);
+      const Vector2d anchor = sled.p + sled.r * belt.anchor;
+      const Vector2d span = p - anchor;
+      const double length = span.norm();
+      const double stretch = length - belt.rest_length;
+      if (stretch <= 0 || length <= 0) continue;
+      const Vector2d u = span / length;
+      const Jacobian jp = k.PointJacobian(path_[i], p);
+      const double rate = u.dot(jp * qd - sled.v);
+      double elastic = 0;
+      const double tension = ElementForce(belt.law, belt.damping, options_.dissipation,
+                                          options_.unloading_speed, stretch, rate, &elastic);
+      rhs.noalias() -= jp.transpose() * (tension * u);
+      out->external_force[i] -= tension * u;
+      out->power_dissipative += -(tension - elastic) * rate;
+      out->belt_force[c] = tension;
+      out->belt_elongation[c] = stretch;
+    }
+  }
+
+  out->qdd = m.ldlt().solve(rhs);
+  out->acceleration.resize(n);
+  for (int i = 0; i < n; ++i) out->acceleration[i] = jac[i] * out->qdd + k.bias[i];
+}
+
+Eigen::Vector2d OccupantModel::LumbarForce(const Evaluation& e) const {
+  // Newton on everything above the lumbar joint: Σ (m a − F_ext) is what the joint supplies.
+  Vector2d f = Vector2d::Zero();
+  for (std::size_t i = 0; i < segments_.size(); ++i)
+    if (above_lumbar_[i]) f += segments_[i].mass * e.acceleration[i] - e.external_force[i];
+  return f;
+}
+
+double OccupantModel::KineticEnergy(const VectorQ& q, const VectorQ& qd) const {
+  Kin k;
+  Kinematics(q, qd, &k);
+  double e = 0;
+  for (std::size_t i = 0; i < segments_.size(); ++i)
+    e += 0.5 * segments_[i].mass * k.vel[i].squaredNorm() +
+         0.5 * segments_[i].inertia(1, 1) * k.omega[i] * k.omega[i];
+  return e;
+}
+
+double OccupantModel::PotentialEnergy(const VectorQ& q) const {
+  Kin k;
+  Kinematics(q, VectorQ::Zero(), &k);
+  const Frame2 sled = SledFrame(0);
+  double e = 0;
+  for (std::size_t i = 0; i < segments_.size(); ++i)
+    e -= segments_[i].mass * sled.gravity.dot(k.pos[i]);
+  for (std::size_t i = 1; i < segments_.size(); ++i) {
+    const JointResistance& j = segments_[i].joint;
+    const double x = q[Coordinate(static_cast<int>(i))] - neutral_[Coordinate(static_cast<int>(i))];
+    e += 0.5 * j.linear * x * x;
+    const double excess = std::abs(x) - j.stop;
+    if (excess > 0) e += j.quadratic * excess * excess * excess / 3;
+  }
+  if (!options_.contacts) return e;
+  const Environment& env = environment_;
+  for (const PlaneContact& pc : env.contacts) {
+    const Surface& sf = env.surfaces[pc.surface];
+    const ContactEllipse& el = segments_[pc.segment].ellipses[pc.ellipse];
+    const int i = pc.segment;
+    const Matrix2d r_seg = PitchMatrix(k.theta[i]);
+    const Vector2d centre = k.pos[i] + r_seg * Xz(el.centre);
+    const Matrix2d r_el = r_seg * PitchMatrix(el.pitch);
+    const Vector2d d = r_el.transpose() * (-sf.normal);
+    const double norm = std::sqrt(el.a * el.a * d.x() * d.x() + el.c * el.c * d.y() * d.y());
+    const Vector2d point =
+        centre + r_el * (Vector2d(el.a * el.a * d.x(), el.c * el.c * d.y()) / norm);
+    const double depth = (sf.origin - point).dot(sf.normal);
+    const double along = (point - sf.origin).dot(sf.tangent);
+    if (depth > 0 && along >= sf.s_min && along <= sf.s_max) e += sf.law.Energy(depth);
+  }
+  for (const SphereContact& sc : env.sphere_contacts) {
+    const Vector2d pa = k.pos[sc.segment_a] + PitchMatrix(k.theta[sc.segment_a]) * Xz(sc.centre_a);
+    const Vector2d pb = k.pos[sc.segment_b] + PitchMatrix(k.theta[sc.segment_b]) * Xz(sc.centre_b);
+    e += sc.law.Energy(sc.radius_a + sc.radius_b - (pa - pb).norm());
+  }
+  for (const Belt& belt : env.belts) {
+    const Vector2d p = k.pos[belt.segment] + PitchMatrix(k.theta[belt.segment]) * Xz(belt.point);
+    e += belt.law.Energy((p - belt.anchor).norm() - belt.rest_length);
+  }
+  return e;
+}
+
+Eigen::Vector2d OccupantModel::LinearMomentum(const VectorQ& q, const VectorQ& qd) const {
+  Kin k;
+  Kinematics(q, qd, &k);
+  Vector2d p = Vector2d::Zero();
+  for (std::size_t i = 0; i < segments_.size(); ++i) p += segments_[i].mass * k.vel[i];
+  return p;
+}
+
+double OccupantModel::AngularMomentum(const VectorQ& q, const VectorQ& qd) const {
+  Kin k;
+  Kinematics(q, qd, &k);
+  double h = 0;
+  for (std::size_t i = 0; i < segments_.size(); ++i) {
+    // About +y: (r × m v)_y = m (r_z v_x − r_x v_z).
+    const Vector2d& r = k.pos[i];
+    const Vector2d& v = k.vel[i];
+    h += segments_[i].mass * (r.y() * v.x() - r.x() * v.y()) +
+         segments_[i].inertia(1, 1) * k.omega[i];
+  }
+  return h;
+}
+
+void OccupantModel::FitBelts(const VectorQ& q, double slack) {
+  Kin k;
+  Kinematics(q, VectorQ::Zero(), &k);
+  for (Belt& belt : environment_.belts) {
+    const Vector2d p = k.pos[belt.segment] + PitchMatrix(k.theta[belt.segment]) * Xz(belt.point);
+    belt.rest_length = (p - belt.anchor).norm() + slack;
+  }
+}
+
+void OccupantModel::SledFramePlacement(double t, const VectorQ& q,
+                                       std::vector<Eigen::Vector2d>* position,
+                                       std::vector<double>* angle) const {
+  Kin k;
+  Kinematics(q, VectorQ::Zero(), &k);
+  const Frame2 sled = SledFrame(t);
+  const double pitch =
+      options_.frame == ModelOptions::Frame::kGroundFrame ? options_.sled.pitch : 0;
+  position->resize(segments_.size());
+  angle->resize(segments_.size());
+  for (std::size_t i = 0; i < segments_.size(); ++i) {
+    (*position)[i] = sled.r.transpose() * (k.pos[i] - sled.p);
+    (*angle)[i] = k.theta[i] - pitch;
+  }
+}
+
+}  // namespace crashreel::dynamics

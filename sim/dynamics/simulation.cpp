@@ -1,0 +1,457 @@
+#include "sim/dynamics/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/kinematics/error.hpp"
+
+namespace crashreel::dynamics {
+
+using Eigen::Vector2d;
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kLbPerIn = kPoundForce / kInch;
+constexpr double kLbPerIn3 = kPoundForce / (kInch * kInch * kInch);
+constexpr double kLbSPerIn = kPoundForce / kInch;
+
+ForceLaw Polynomial(double k1_lb_in, double k3_lb_in3) {
+  ForceLaw law;
+  law.k1 = k1_lb_in * kLbPerIn;
+  law.k3 = k3_lb_in3 * kLbPerIn3;
+  return law;
+}
+
+CushionConfig Cushion(double k1_lb_in, double k3_lb_in3, double restitution, double c_lb_s_in,
+                      double friction) {
+  CushionConfig c;
+  c.law = Polynomial(k1_lb_in, k3_lb_in3);
+  c.damping.hysteresis = 1 - restitution * restitution;
+  c.damping.viscous = c_lb_s_in * kLbSPerIn;
+  c.friction = friction;
+  return c;
+}
+
+Vector2d In(double x, double z) { return Vector2d(x, z) * kInch; }
+Vector2d Dir(double deg_from_x) {
+  // A unit vector of the x-z plane turned by a pitch from +x (nose up: towards −z).
+  return PitchMatrix(deg_from_x * kDeg) * Vector2d::UnitX();
+}
+
+}  // namespace
+
+Posture DefaultSeatedPosture() {
+  Posture p;
+  p.root = In(3.7066, -20.9491);
+  p.pitch = {{"lower_torso", 20 * kDeg},
+             {"upper_torso", 8 * kDeg},
+             {"neck", -6 * kDeg},
+             {"head", -22 * kDeg},
+             {"right_thigh", 94.0218 * kDeg},
+             {"left_thigh", 94.0218 * kDeg},
+             {"right_lower_leg", 12.4964 * kDeg},
+             {"left_lower_leg", 12.4964 * kDeg},
+             {"right_upper_arm", 12 * kDeg},
+             {"left_upper_arm", 12 * kDeg},
+             {"right_forearm", 62 * kDeg},
+             {"left_forearm", 62 * kDeg}};
+  return p;
+}
+
+SimulationConfig::SimulationConfig() {
+  pan = Cushion(160, 200, 0.4, 0.2, 0.4);
+  back = Cushion(60, 100, 0.4, 0.2, 0.3);
+  floor = Cushion(500, 500, 0.4, 0.5, 0.6);
+  lap_law = Polynomial(1500, 0);
+  shoulder_law = Polynomial(800, 0);
+  belt_damping.hysteresis = 0.5;
+  belt_damping.viscous = 1.0 * kLbSPerIn;
+  front_contact = Cushion(150, 50, 0.6, 0.2, 0.3);
+  knee_contact = Cushion(200, 200, 0.6, 0.1, 0);
+}
+
+Environment BuildEnvironment(const SimulationConfig& config,
+                             const std::vector<SegmentData>& segments) {
+  Environment env;
+  // Directions as pitches from +x (sled frame): the tangent along which the surface's extent is
+  // measured and the normal pointing to the occupant's side.
+  auto surface = [&](std::string name, Vector2d origin, double tangent_pitch_deg,
+                     double normal_pitch_deg, double s_min, double s_max, const CushionConfig& c) {
+    Surface s;
+    s.name = std::move(name);
+    s.origin = origin;
+    s.tangent = Dir(tangent_pitch_deg);
+    s.normal = Dir(normal_pitch_deg);
+    s.s_min = s_min;
+    s.s_max = s_max;
+    s.law = c.law;
+    s.damping = c.damping;
+    s.friction = c.friction;
+    env.surfaces.push_back(s);
+    return static_cast<int>(env.surfaces.size()) - 1;
+  };
+  auto pair = [&](int surface_index, const std::string& segment, const std::string& ellipse) {
+    int si = -1;
+    for (std::size_t i = 0; i < segments.size(); ++i)
+      if (segments[i].name == segment) si = static_cast<int>(i);
+    CRASHREEL_ASSERT(si >= 0);
+    const auto& ellipses = segments[si].ellipses;
+    for (std::size_t e = 0; e < ellipses.size(); ++e)
+      if (ellipses[e].name == ellipse) {
+        env.contacts.push_back({surface_index, si, static_cast<int>(e)});
+        return;
+      }
+    CRASHREEL_ASSERT(false && "no such ellipse");
+  };
+  // The seat of tools/assetgen: the pan rises 5 deg from its rear top edge at z = −15.2 in, 19 in
+  // long; the back reclines 15 deg about that edge, 26 in high, 3.5 in below it.
+  const Vector2d pivot = In(0, -15.2);
+  const int pan = surface("pan", pivot, 5, 95, -3 * kInch, 19 * kInch, config.pan);
+  // The back's tangent points up along it, its normal forward.
+  const int back = surface("back", pivot, 90 + 15, 15, -3.5 * kInch, 26 * kInch, config.back);
+  const int floor = surface("floor", Vector2d::Zero(), 0, 90, -1e9, 1e9, config.floor);
+  for (const char* side : {"right_", "left_"}) {
+    const std::string s = side;
+    pair(pan, s + "thigh", "thigh");
+    pair(floor, s + "lower_leg", "foot");
+    pair(floor, s + "lower_leg", "shank");
+  }
+  pair(pan, "lower_torso", "pelvis");
+  pair(back, "lower_torso", "pelvis");
+  pair(back, "upper_torso", "thorax");
+  pair(back, "head", "skull");
+  if (config.front != FrontKind::kNone) {
+    int front = 0;
+    if (config.front == FrontKind::kSeatBack) {
+      // The rear face of the seat ahead's back shell (4 in behind its cushion face), facing aft.
+      const Vector2d origin = pivot + Vector2d(config.row_pitch, 0) + Dir(15) * (-4.0 * kInch);
+      front = surface("seat_ahead", origin, 90 + 15, 180 + 15, -4.5 * kInch, 26 * kInch,
+                      config.front_contact);
+    } else {
+      front = surface("bulkhead", Vector2d(config.row_pitch, 0), 90, 180, 0, 48 * kInch,
+                      config.front_contact);
+    }
+    pair(front, "head", "skull");
+    pair(front, "upper_torso", "thorax");
+    for (const char* side : {"right_", "left_"}) {
+      const std::string s = side;
+      pair(front, s + "thigh", "thigh");
+      pair(front, s + "lower_leg", "shank");
+      pair(front, s + "upper_arm", "upper_arm");
+      pair(front, s + "forearm", "forearm");
+    }
+  }
+  // Segment against segment when the occupant folds over its legs: the head and the chest
+  // against the knees and thighs (spheres of the contact ellipsoids' smaller semi-axes).
+  auto index = [&](const std::string& name) {
+    for (std::size_t i = 0; i < segments.size(); ++i)
+      if (segments[i].name == name) return static_cast<int>(i);
+    CRASHREEL_ASSERT(false && "no such segment");
+    return -1;
+  };
+  auto sphere = [&](std::string name, int a, Eigen::Vector3d ca, double ra, int b,
+                    Eigen::Vector3d cb, double rb) {
+    SphereContact sc;
+    sc.name = std::move(name);
+    sc.segment_a = a;
+    sc.segment_b = b;
+    sc.centre_a = ca;
+    sc.radius_a = ra;
+    sc.centre_b = cb;
+    sc.radius_b = rb;
+    sc.law = config.knee_contact.law;
+    sc.damping = config.knee_contact.damping;
+    env.sphere_contacts.push_back(sc);
+  };
+  const int head = index("head"), chest = index("upper_torso");
+  const ContactEllipse& skull = segments[head].ellipses[0];
+  const ContactEllipse& thorax = segments[chest].ellipses[0];
+  for (const char* side : {"right", "left"}) {
+    const std::string s = side;
+    const int thigh = index(s + "_thigh"), leg = index(s + "_lower_leg");
+    const Eigen::Vector3d knee = segments[leg].joint_in_parent;
+    const double knee_radius = segments[leg].ellipses[0].a;
+    const ContactEllipse& t = segments[thigh].ellipses[0];
+    sphere("head_" + s + "_knee", head, skull.centre, skull.a, thigh, knee, knee_radius);
+    sphere("chest_" + s + "_knee", chest, thorax.centre, thorax.a, thigh, knee, knee_radius);
+    sphere("chest_" + s + "_thigh", chest, thorax.centre, thorax.a, thigh, t.centre, t.a);
+  }
+  auto belt = [&](std::string name, Vector2d anchor, const std::string& segment,
+                  Eigen::Vector3d point, const ForceLaw& law) {
+    Belt b;
+    b.name = std::move(name);
+    b.anchor = anchor;
+    for (std::size_t i = 0; i < segments.size(); ++i)
+      if (segments[i].name == segment) b.segment = static_cast<int>(i);
+    b.point = point;
+    b.law = law;
+    b.damping = config.belt_damping;
+    env.belts.push_back(b);
+  };
+  if (config.restraint != Restraint::kNone) {
+    // Across the front of the pelvis over the iliac crests, so that the strap's line of action
+    // passes near the pelvis mass centre (a point low on the pelvis rolls it forward out of
+    // the belt).
+    belt("lap_belt", config.lap_anchor, "lower_torso",
+         segments[0].ellipses[0].centre + Eigen::Vector3d(4.0, 0, -2.0) * kInch, config.lap_law);
+  }
+  if (config.restraint == Restraint::kLapShoulder) {
+    belt("shoulder_belt", config.shoulder_anchor, "upper_torso",
+         Eigen::Vector3d(4.2, 0, -2.5) * kInch, config.shoulder_law);
+  }
+  return env;
+}
+
+VectorQ PostureCoordinates(const Posture& posture, const std::vector<SegmentData>& segments) {
+  VectorQ q = VectorQ::Zero();
+  q[0] = posture.root.x();
+  q[1] = posture.root.y();
+  auto pitch = [&](const std::string& name) {
+    const auto it = posture.pitch.find(name);
+    CRASHREEL_ASSERT(it != posture.pitch.end());
+    return it->second;
+  };
+  q[2] = pitch(segments[0].name);
+  for (std::size_t i = 1; i < segments.size(); ++i)
+    q[OccupantModel::Coordinate(static_cast<int>(i))] =
+        pitch(segments[i].name) - pitch(segments[i].parent);
+  return q;
+}
+
+HicResult SimpleHic(const std::vector<double>& t, const std::vector<double>& a, double window) {
+  HicResult best;
+  const std::size_t n = t.size();
+  if (n < 2) return best;
+  std::vector<double> prefix(n, 0.0);
+  for (std::size_t i = 1; i < n; ++i)
+    prefix[i] = prefix[i - 1] + 0.5 * (a[i] + a[i - 1]) * (t[i] - t[i - 1]);
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    for (std::size_t j = i + 1; j < n && t[j] - t[i] <= window + 1e-12; ++j) {
+      const double d = t[j] - t[i];
+      const double mean = (prefix[j] - prefix[i]) / d;
+      if (mean <= 0) continue;
+      const double hic = d * std::pow(mean, 2.5);
+      if (hic > best.value) best = {hic, t[i], t[j]};
+    }
+  }
+  return best;
+}
+
+namespace {
+
+using Y = Eigen::Matrix<double, 2 * kDofs + 2, 1>;
+
+Y Derivative(const OccupantModel& model, double t, const Y& y, Evaluation* e) {
+  const VectorQ q = y.head<kDofs>(), qd = y.segment<kDofs>(kDofs);
+  model.Evaluate(t, q, qd, e);
+  Y d;
+  d.head<kDofs>() = qd;
+  d.segment<kDofs>(kDofs) = e->qdd;
+  d[2 * kDofs] = e->power_dissipative;
+  d[2 * kDofs + 1] = e->power_external;
+  return d;
+}
+
+void Rk4(const OccupantModel& model, double h, IntegratorState* s, Evaluation* first) {
+  Y y;
+  y << s->q, s->qd, s->work_dissipative, s->work_external;
+  Evaluation scratch;
+  const Y k1 = Derivative(model, s->t, y, first ? first : &scratch);
+  const Y k2 = Derivative(model, s->t + h / 2, y + h / 2 * k1, &scratch);
+  const Y k3 = Derivative(model, s->t + h / 2, y + h / 2 * k2, &scratch);
+  const Y k4 = Derivative(model, s->t + h, y + h * k3, &scratch);
+  y += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  s->q = y.head<kDofs>();
+  s->qd = y.segment<kDofs>(kDofs);
+  s->work_dissipative = y[2 * kDofs];
+  s->work_external = y[2 * kDofs + 1];
+  s->t += h;
+}
+
+ModelOptions Options(const SimulationConfig& c) {
+  ModelOptions o;
+  o.frame = c.frame;
+  o.sled = c.sled;
+  o.gravity = c.gravity;
+  return o;
+}
+
+}  // namespace
+
+void StepRk4(const OccupantModel& model, double h, IntegratorState* s) {
+  Rk4(model, h, s, nullptr);
+}
+
+PreparedRun Prepare(const SimulationConfig& config) {
+  std::vector<SegmentData> segments = Gebod50thMale();
+  const VectorQ q0 = PostureCoordinates(config.posture, segments);
+  Environment env = BuildEnvironment(config, segments);
+  // Settle at 1 g on the still sled, in the sled frame.
+  ModelOptions still = Options(config);
+  still.frame = ModelOptions::Frame::kSledFrame;
+  still.sled = SledMotion{};
+  still.sled.pitch = config.sled.pitch;
+  OccupantModel settle(segments, env, still);
+  settle.SetNeutral(q0);
+  settle.FitBelts(q0, config.belt_slack);
+  IntegratorState s;
+  s.q = q0;
+  const int settle_steps = static_cast<int>(std::llround(config.settle / config.step));
+  for (int i = 0; i < settle_steps; ++i) StepRk4(settle, config.step, &s);
+
+  PreparedRun run{OccupantModel(segments, settle.environment(), Options(config)), s.q, s.qd};
+  run.model.SetNeutral(q0);
+  if (config.frame == ModelOptions::Frame::kGroundFrame) {
+    const Eigen::Matrix2d r = PitchMatrix(config.sled.pitch);
+    const Vector2d p = r * s.q.head<2>(), v = r * s.qd.head<2>();
+    run.q.head<2>() = p;
+    run.q[2] += config.sled.pitch;
+    run.qd.head<2>() = v + Vector2d(config.sled.initial_speed, 0);
+  }
+  return run;
+}
+
+const Channel* RunResult::Find(const std::string& name) const {
+  for (const Channel& c : channels)
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
+RunResult Simulate(const SimulationConfig& config, const std::function<void(double)>& progress) {
+  CRASHREEL_ASSERT(config.step > 0 && config.duration > 0 && config.output_interval > 0);
+  PreparedRun run = Prepare(config);
+  const OccupantModel& model = run.model;
+  const auto& segments = model.segments();
+  const Environment& env = model.environment();
+  const bool sled_frame = config.frame == ModelOptions::Frame::kSledFrame;
+  RunResult r;
+  for (const auto& s : segments) r.segment_names.push_back(s.name);
+  r.lateral = model.lateral();
+  r.sled_pitch = config.sled.pitch;
+
+  const int head = model.SegmentIndex("head"), chest = model.SegmentIndex("upper_torso");
+  const int pelvis = model.SegmentIndex("lower_torso");
+  std::vector<std::string> names;
+  for (const char* body : {"head", "chest", "pelvis"})
+    for (const char* axis : {"ax", "az", "ar"})
+      names.push_back(std::string(body) + "_" + axis + "_g");
+  for (const char* n : {"lumbar_fx_lb", "lumbar_fz_lb", "lumbar_compression_lb"})
+    names.push_back(n);
+  for (const Belt& b : env.belts) names.push_back(b.name + "_lb");
+  for (const PlaneContact& c : env.contacts) {
+    const std::string base = env.surfaces[c.surface].name + "_" + segments[c.segment].name + "_" +
+                             segments[c.segment].ellipses[c.ellipse].name;
+    names.push_back(base + "_lb");
+    names.push_back(base + "_in");
+  }
+  for (const SphereContact& c : env.sphere_contacts) {
+    names.push_back(c.name + "_lb");
+    names.push_back(c.name + "_in");
+  }
+  for (const auto& n : names) r.channels.push_back({n, {}});
+
+  const long steps = std::lround(config.duration / config.step);
+  const long pose_every = std::max(1L, std::lround(config.output_interval / config.step));
+  const long channel_every = std::max(1L, std::lround(1e-4 / config.step));
+  IntegratorState s;
+  s.q = run.q;
+  s.qd = run.qd;
+  const double energy0 = model.KineticEnergy(s.q, s.qd) + model.PotentialEnergy(s.q);
+  double max_residual = 0;
+  Vector2d head0 = Vector2d::Zero();
+  Evaluation e;
+  const double g = kStandardGravity;
+  for (long k = 0; k <= steps; ++k) {
+    const bool last = k == steps;
+    // The first RK4 stage evaluates exactly at (t, q, q̇): the channels come from it.
+    IntegratorState next = s;
+    if (!last) {
+      Rk4(model, config.step, &next, &e);
+    } else {
+      model.Evaluate(s.t, s.q, s.qd, &e);
+    }
+    if (k % pose_every == 0 || last) {
+      std::vector<Vector2d> pos;
+      std::vector<double> pitch;
+      model.SledFramePlacement(s.t, s.q, &pos, &pitch);
+      if (k == 0) head0 = pos[head];
+      r.head_excursion = std::max(r.head_excursion, pos[head].x() - head0.x());
+      if (k % pose_every == 0) {
+        r.pose_times.push_back(s.t);
+        r.pose_position.push_back(pos);
+        r.pose_pitch.push_back(pitch);
+        r.sled_position.push_back(config.sled.Position(s.t));
+      }
+      if (sled_frame) {
+        const double ke = model.KineticEnergy(s.q, s.qd);
+        r.peak_kinetic_energy = std::max(r.peak_kinetic_energy, ke);
+        const double residual =
+            ke + model.PotentialEnergy(s.q) - s.work_dissipative - s.work_external - energy0;
+        max_residual = std::max(max_residual, std::abs(residual));
+      }
+    }
+    if (k % channel_every == 0) {
+      r.channel_times.push_back(s.t);
+      // Accelerations of the ground frame, in segment axes.
+      const Vector2d frame_accel = sled_frame
+                                       ? Vector2d(PitchMatrix(config.sled.pitch).transpose() *
+                                                  Vector2d(config.sled.Acceleration(s.t), 0))
+                                       : Vector2d::Zero();
+      std::size_t c = 0;
+      for (int body : {head, chest, pelvis}) {
+        const Vector2d a =
+            PitchMatrix(e.angle[body]).transpose() * (e.acceleration[body] + frame_accel) / g;
+        r.channels[c++].values.push_back(a.x());
+        r.channels[c++].values.push_back(a.y());
+        r.channels[c++].values.push_back(a.norm());
+      }
+      const Vector2d lumbar =
+          PitchMatrix(e.angle[pelvis]).transpose() * model.LumbarForce(e) / kPoundForce;
+      r.channels[c++].values.push_back(lumbar.x());
+      r.channels[c++].values.push_back(lumbar.y());
+      r.channels[c++].values.push_back(std::max(0.0, -lumbar.y()));
+      for (double f : e.belt_force) r.channels[c++].values.push_back(f / kPoundForce);
+      for (std::size_t i = 0; i < env.contacts.size(); ++i) {
+        r.channels[c++].values.push_back(e.contact_force[i] / kPoundForce);
+        r.channels[c++].values.push_back(e.contact_deflection[i] / kInch);
+      }
+      for (std::size_t i = 0; i < env.sphere_contacts.size(); ++i) {
+        r.channels[c++].values.push_back(e.sphere_force[i] / kPoundForce);
+        r.channels[c++].values.push_back(e.sphere_deflection[i] / kInch);
+      }
+    }
+    // Head strike: the first contact of the head with the structure ahead or a knee.
+    bool touching = false;
+    std::string with;
+    for (std::size_t i = 0; i < env.contacts.size(); ++i) {
+      const PlaneContact& pc = env.contacts[i];
+      const std::string& sname = env.surfaces[pc.surface].name;
+      if (pc.segment == head && e.contact_force[i] > 0 &&
+          (sname == "seat_ahead" || sname == "bulkhead")) {
+        touching = true;
+        with = sname;
+      }
+    }
+    for (std::size_t i = 0; i < env.sphere_contacts.size(); ++i)
+      if (e.sphere_force[i] > 0 && env.sphere_contacts[i].segment_a == head) {
+        touching = true;
+        with = env.sphere_contacts[i].name;
+      }
+    if (touching && !r.head_strike) {
+      r.head_strike = true;
+      r.head_strike_with = with;
+      r.head_strike_time = s.t;
+      Vector2d v = e.velocity[head];
+      if (!sled_frame) v -= Vector2d(config.sled.Velocity(s.t), 0);
+      r.head_strike_speed = v.norm();
+    }
+    if (touching) r.head_contact_end = s.t;
+    if (progress && k % 200 == 0) progress(static_cast<double>(k) / static_cast<double>(steps));
+    if (!last) s = next;
+  }
+  r.energy_error = r.peak_kinetic_energy > 0 ? max_residual / r.peak_kinetic_energy : 0;
+  return r;
+}
+
+}  // namespace crashreel::dynamics

@@ -1,0 +1,126 @@
+#pragma once
+/// @file
+/// A sled run: the occupant, seat, restraint and structure ahead built from a configuration,
+/// integrated with classical Runge–Kutta at a fixed step, sampled into poses (sled frame), the
+/// sled's motion (ground frame) and channels (accelerations from the equations of motion,
+/// lumbar load, belt and contact forces).
+///
+/// Why RK4 at a fixed step: the stiffest elements (the exponential bulkhead, belts, cushions
+/// bottoming) have periods of a few milliseconds, so 0.1 ms resolves them with ωh < 0.05 where
+/// RK4's error is tiny; a fixed step gives the 10 kHz channels directly, makes runs
+/// bit-reproducible, and the energy/step-halving checks meaningful. Semi-implicit Euler would
+/// be cheaper per step but only first-order: energy would wander by far more than 1e-6.
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "sim/dynamics/model.hpp"
+
+namespace crashreel::dynamics {
+
+/// Segment poses in the sled frame: lower-torso centre (x, z, m) and every segment's absolute
+/// pitch (rad) by name. The default is assets/postures/seated.csv (checked by a test).
+struct Posture {
+  Eigen::Vector2d root = Eigen::Vector2d::Zero();
+  std::map<std::string, double> pitch;
+};
+Posture DefaultSeatedPosture();
+
+enum class Restraint { kNone, kLap, kLapShoulder };
+enum class FrontKind { kNone, kSeatBack, kBulkhead };
+
+struct CushionConfig {
+  ForceLaw law;
+  Damping damping;
+  double friction = 0.4;
+};
+
+struct SimulationConfig {
+  SledMotion sled;
+  double duration = 0.2;          ///< s
+  double step = 1e-4;             ///< s
+  double output_interval = 1e-3;  ///< poses, s
+  double settle = 0.3;            ///< s of 1 g settling into the seat before t = 0
+  ModelOptions::Frame frame = ModelOptions::Frame::kSledFrame;
+  double gravity = kStandardGravity;
+  Posture posture = DefaultSeatedPosture();
+
+  CushionConfig pan, back, floor;
+  Restraint restraint = Restraint::kLap;
+  Eigen::Vector2d lap_anchor{-1.0 * kInch, -12.5 * kInch};       ///< sled frame
+  Eigen::Vector2d shoulder_anchor{-7.0 * kInch, -42.0 * kInch};  ///< sled frame
+  ForceLaw lap_law, shoulder_law;
+  Damping belt_damping;
+  double belt_slack = 0;  ///< m
+
+  FrontKind front = FrontKind::kSeatBack;
+  double row_pitch = 35 * kInch;  ///< m, from this seat's origin to the structure ahead
+  CushionConfig front_contact;
+  CushionConfig knee_contact;  ///< head against the knees
+
+  SimulationConfig();
+};
+
+/// Surfaces (pan, back, floor, structure ahead), contact pairs and belts in the sled frame.
+Environment BuildEnvironment(const SimulationConfig& config,
+                             const std::vector<SegmentData>& segments);
+
+/// Generalised coordinates of a sled-frame posture.
+VectorQ PostureCoordinates(const Posture& posture, const std::vector<SegmentData>& segments);
+
+struct Channel {
+  std::string name;  ///< with its unit: head_ax_g, lumbar_fz_lb, lap_belt_lb, ...
+  std::vector<double> values;
+};
+
+struct HicResult {
+  double value = 0;
+  double t1 = 0, t2 = 0;  ///< s
+};
+/// HIC of a uniformly or non-uniformly sampled resultant (g) over windows up to `window` s,
+/// integrating the piecewise-linear signal exactly between samples (trapezoid prefix sums);
+/// t1 and t2 range over the samples (no interior refinement). Interim: sim/injury replaces it.
+HicResult SimpleHic(const std::vector<double>& t, const std::vector<double>& a_g, double window);
+
+struct RunResult {
+  std::vector<std::string> segment_names;
+  std::vector<double> lateral;  ///< y of each segment centre, m
+  std::vector<double> pose_times;
+  std::vector<std::vector<Eigen::Vector2d>> pose_position;  ///< [sample][segment], sled frame
+  std::vector<std::vector<double>> pose_pitch;              ///< [sample][segment], rad
+  std::vector<double> sled_position;                        ///< ground x at pose_times, m
+  double sled_pitch = 0;
+  std::vector<double> channel_times;
+  std::vector<Channel> channels;
+  // Summary.
+  double energy_error = 0;  ///< |energy-balance residual| max over the run / peak KE
+  double peak_kinetic_energy = 0;
+  double head_excursion = 0;  ///< max forward travel of the head centre in the sled frame, m
+  bool head_strike = false;
+  std::string head_strike_with;
+  double head_strike_time = 0, head_strike_speed = 0, head_contact_end = 0;
+  const Channel* Find(const std::string& name) const;
+};
+
+/// Runs the configuration; `progress(fraction)` is called now and then.
+RunResult Simulate(const SimulationConfig& config,
+                   const std::function<void(double)>& progress = nullptr);
+
+/// The model as Simulate builds it (for tests): settled state at t = 0.
+struct PreparedRun {
+  OccupantModel model;
+  VectorQ q, qd;
+};
+PreparedRun Prepare(const SimulationConfig& config);
+
+/// One classical RK4 step of q, q̇ and the two work integrals (dissipated, external).
+struct IntegratorState {
+  double t = 0;
+  VectorQ q = VectorQ::Zero(), qd = VectorQ::Zero();
+  double work_dissipative = 0, work_external = 0;
+};
+void StepRk4(const OccupantModel& model, double h, IntegratorState* s);
+
+}  // namespace crashreel::dynamics

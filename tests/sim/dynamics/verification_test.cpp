@@ -1,0 +1,157 @@
+// Verification of the planar occupant model against the invariants of issue 6.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "sim/dynamics/simulation.hpp"
+
+namespace crashreel::dynamics {
+namespace {
+
+SimulationConfig Far25Test2(FrontKind front = FrontKind::kNone) {
+  SimulationConfig c;
+  const NamedPulse* row = FindNamedPulse("far25-562-test2");
+  c.sled.pulse =
+      Pulse::IdealTriangle(row->delta_v_ft_s * 12 * kInch, row->peak_g, row->time_to_peak_s);
+  c.sled.initial_speed = row->delta_v_ft_s * 12 * kInch;
+  c.front = front;
+  return c;
+}
+
+struct Model {
+  OccupantModel model;
+  VectorQ q0;
+};
+
+// `unbounded`: surfaces without edges, so that no contact switches off while it is loaded (an
+// edge is a jump of the potential).
+Model Build(const SimulationConfig& c, ModelOptions options, bool unbounded = false) {
+  auto segments = Gebod50thMale();
+  Environment env = BuildEnvironment(c, segments);
+  if (unbounded)
+    for (Surface& s : env.surfaces) {
+      s.s_min = -1e9;
+      s.s_max = 1e9;
+    }
+  const VectorQ q0 = PostureCoordinates(c.posture, segments);
+  Model m{OccupantModel(segments, env, options), q0};
+  m.model.SetNeutral(q0);
+  m.model.FitBelts(q0, 0);
+  return m;
+}
+
+TEST(Verification, EnergyConservedWithoutDissipation) {
+  const SimulationConfig c = Far25Test2();
+  ModelOptions o;
+  o.sled = c.sled;
+  o.dissipation = false;
+  Model m = Build(c, o, true);
+  IntegratorState s;
+  s.q = m.q0;
+  const double e0 = m.model.KineticEnergy(s.q, s.qd) + m.model.PotentialEnergy(s.q);
+  double worst = 0, peak_ke = 0, peak_in = 0;
+  for (int k = 0; k < 2000; ++k) {
+    StepRk4(m.model, 1e-4, &s);
+    const double ke = m.model.KineticEnergy(s.q, s.qd);
+    peak_ke = std::max(peak_ke, ke);
+    peak_in = std::max(peak_in, std::abs(s.work_external));
+    worst = std::max(worst, std::abs(ke + m.model.PotentialEnergy(s.q) - s.work_external - e0));
+  }
+  const double relative = worst / std::max(peak_ke, peak_in);
+  std::printf("energy residual %.3e J, peak KE %.1f J, work in %.1f J: %.2e relative\n", worst,
+              peak_ke, peak_in, relative);
+  EXPECT_LT(relative, 1e-6);
+}
+
+TEST(Verification, EnergyBalanceClosesWithDissipation) {
+  const RunResult r = Simulate(Far25Test2());
+  std::printf("balance residual %.2e of peak KE %.1f J\n", r.energy_error, r.peak_kinetic_energy);
+  EXPECT_LT(r.energy_error, 0.01);
+}
+
+TEST(Verification, MomentumConservedWithoutGravityAndContacts) {
+  const SimulationConfig c = Far25Test2();
+  ModelOptions o;  // no pulse: the sled stands still
+  o.gravity = 0;
+  o.contacts = false;
+  Model m = Build(c, o);
+  IntegratorState s;
+  s.q = m.q0;
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> u(-3, 3);
+  for (int i = 0; i < kDofs; ++i) s.qd[i] = u(rng);
+  const Eigen::Vector2d p0 = m.model.LinearMomentum(s.q, s.qd);
+  const double h0 = m.model.AngularMomentum(s.q, s.qd);
+  double dp = 0, dh = 0;
+  for (int k = 0; k < 2000; ++k) {
+    StepRk4(m.model, 1e-4, &s);
+    dp = std::max(dp, (m.model.LinearMomentum(s.q, s.qd) - p0).norm());
+    dh = std::max(dh, std::abs(m.model.AngularMomentum(s.q, s.qd) - h0));
+  }
+  std::printf("|p0| %.3f kg m/s drift %.2e; h0 %.3f drift %.2e\n", p0.norm(), dp, h0, dh);
+  EXPECT_LT(dp, 1e-9 * p0.norm());
+  EXPECT_LT(dh, 1e-6 * std::abs(h0));
+}
+
+TEST(Verification, StaticEquilibriumAtOneG) {
+  SimulationConfig c = Far25Test2();
+  c.sled = SledMotion{};
+  c.settle = 4.0;
+  PreparedRun run = Prepare(c);
+  Evaluation e;
+  run.model.Evaluate(0, run.q, run.qd, &e);
+  Eigen::Vector2d support = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < run.model.segments().size(); ++i)
+    support +=
+        e.external_force[i] - run.model.segments()[i].mass * Eigen::Vector2d(0, kStandardGravity);
+  const double weight = run.model.TotalMass() * kStandardGravity;
+  std::printf("weight %.2f N, support (%.3f, %.3f) N, max |qdd| %.2e\n", weight, support.x(),
+              support.y(), e.qdd.cwiseAbs().maxCoeff());
+  EXPECT_NEAR(-support.y(), weight, 1e-3 * weight);
+  // Regularised friction lets the occupant creep down the reclined back very slowly; what is
+  // left horizontally is that creep's Σ m a (0.14 % of the weight after 4 s).
+  EXPECT_NEAR(support.x(), 0, 5e-3 * weight);
+}
+
+double PeakAbs(const RunResult& r, const std::string& name) {
+  double p = 0;
+  for (double v : r.Find(name)->values) p = std::max(p, std::abs(v));
+  return p;
+}
+
+TEST(Verification, HalvingTheStepChangesPeaksByUnderOnePercent) {
+  SimulationConfig c = Far25Test2();
+  const RunResult a = Simulate(c);
+  c.step = 0.5e-4;
+  const RunResult b = Simulate(c);
+  // Compare on the common 10 kHz samples (the finer run records every other step).
+  for (const char* name : {"head_ar_g", "lap_belt_lb"}) {
+    const double pa = PeakAbs(a, name), pb = PeakAbs(b, name);
+    std::printf("%s: %.3f vs %.3f (%.3f %%)\n", name, pa, pb, 100 * std::abs(pa - pb) / pb);
+    EXPECT_LT(std::abs(pa - pb), 0.01 * pb) << name;
+  }
+  const double ha = SimpleHic(a.channel_times, a.Find("head_ar_g")->values, 0.036).value;
+  const double hb = SimpleHic(b.channel_times, b.Find("head_ar_g")->values, 0.036).value;
+  std::printf("HIC36: %.2f vs %.2f\n", ha, hb);
+  EXPECT_LT(std::abs(ha - hb), 0.01 * hb);
+}
+
+TEST(Verification, SledMotionAndPseudoForceGiveTheSameRelativeMotion) {
+  SimulationConfig c = Far25Test2();
+  const RunResult sled_frame = Simulate(c);
+  c.frame = ModelOptions::Frame::kGroundFrame;
+  const RunResult ground = Simulate(c);
+  double worst = 0;
+  for (std::size_t k = 0; k < sled_frame.pose_times.size(); ++k)
+    for (std::size_t i = 0; i < sled_frame.segment_names.size(); ++i)
+      worst = std::max(worst, (sled_frame.pose_position[k][i] - ground.pose_position[k][i]).norm());
+  std::printf("largest sled-frame position difference %.3e m\n", worst);
+  EXPECT_LT(worst, 1e-4);
+  EXPECT_NEAR(PeakAbs(sled_frame, "head_ar_g"), PeakAbs(ground, "head_ar_g"),
+              1e-3 * PeakAbs(ground, "head_ar_g"));
+}
+
+}  // namespace
+}  // namespace crashreel::dynamics
