@@ -18,3 +18,7 @@ add_library(crashreel_assetgen assetgen/primitives.cpp assetgen/writers.cpp asse
 target_link_libraries(crashreel_assetgen PUBLIC crashreel_kinematics PRIVATE crashreel_warnings)
 add_executable(crashreel-assetgen assetgen/main.cpp)
 target_link_libraries(crashreel-assetgen PRIVATE crashreel_assetgen crashreel_warnings)
+
+# Wall time of the 200 ms FAR 25.562 Test 2 simulation: `build/crashreel-sim-bench`.
+add_executable(crashreel-sim-bench bench/sim_bench.cpp)
+target_link_libraries(crashreel-sim-bench PRIVATE crashreel_dynamics crashreel_warnings)
