@@ -35,6 +35,7 @@ endif()
 
 add_subdirectory(sim/kinematics)
 add_subdirectory(sim/injury)
+add_subdirectory(sim/dynamics)
 add_subdirectory(io)
 add_subdirectory(render)
 add_subdirectory(tools)

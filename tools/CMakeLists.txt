@@ -22,3 +22,7 @@ target_link_libraries(crashreel-assetgen PRIVATE crashreel_assetgen crashreel_wa
 # HIC36 timing against the exhaustive search: `build/crashreel-injury-bench`.
 add_executable(crashreel-injury-bench bench/injury_bench.cpp)
 target_link_libraries(crashreel-injury-bench PRIVATE crashreel_injury crashreel_warnings)
+
+# Wall time of the 200 ms FAR 25.562 Test 2 simulation: `build/crashreel-sim-bench`.
+add_executable(crashreel-sim-bench bench/sim_bench.cpp)
+target_link_libraries(crashreel-sim-bench PRIVATE crashreel_dynamics crashreel_warnings)
