@@ -439,7 +439,9 @@ int Demo(const Arguments& a, std::ostream& out) {
 
 int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   try {
-    if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    const bool help = std::find(args.begin(), args.end(), "--help") != args.end() ||
+                      std::find(args.begin(), args.end(), "-h") != args.end();
+    if (args.empty() || help || args[0] == "help") {
       (args.empty() ? err : out) << kUsage;
       return args.empty() ? 1 : 0;
     }
