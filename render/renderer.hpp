@@ -15,7 +15,7 @@ namespace crashreel::render {
 struct RendererOptions {
   int width = 1280;
   int height = 720;
-  bool antialias = true;  ///< 4x MSAA (the only count llvmpipe offers)
+  bool antialias = true;  ///< 2x2 supersampling (drawn at twice the size, averaged)
 };
 
 class Renderer {
