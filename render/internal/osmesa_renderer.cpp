@@ -151,6 +151,10 @@ Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl
   // Anti-aliasing by 2x2 supersampling: on llvmpipe it costs 53 ms a frame where 4x MSAA cost
   // 88 ms (100k triangles at 720p, CPU time, measured), and it smooths shading too.
   m.scale = options.antialias ? 2 : 1;
+  GLint max_size = 0;
+  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+  // Very large frames (beyond the driver's limit at twice the size) are drawn without it.
+  if (std::max(options.width, options.height) * m.scale > max_size) m.scale = 1;
   const GLsizei w = options.width * m.scale, h = options.height * m.scale;
   glGenRenderbuffers(1, &m.draw_color);
   glBindRenderbuffer(GL_RENDERBUFFER, m.draw_color);
