@@ -63,6 +63,20 @@ double ElementForce(const ForceLaw& law, const Damping& damping, bool dissipatio
   return std::max(0.0, force);
 }
 
+// The edge weight of a bounded surface at the tangential coordinate s of the deepest point:
+// 1 inside the extent, a smoothstep down to 0 over `ramp` beyond either end; *slope = dw/ds.
+double EdgeWeight(const Surface& sf, double s, double* slope) {
+  *slope = 0;
+  if (s >= sf.s_min && s <= sf.s_max) return 1;
+  if (sf.edge_ramp <= 0) return 0;
+  const double beyond = s > sf.s_max ? s - sf.s_max : sf.s_min - s;
+  if (beyond >= sf.edge_ramp) return 0;
+  const double u = beyond / sf.edge_ramp;
+  const double du = (s > sf.s_max ? 1.0 : -1.0) / sf.edge_ramp;
+  *slope = -6 * u * (1 - u) * du;
+  return 1 - u * u * (3 - 2 * u);
+}
+
 }  // namespace
 
 struct OccupantModel::Kin {
@@ -180,12 +194,20 @@ double OccupantModel::JointTorque(int i, double angle, double rate, double* cons
   const double excess = std::abs(x) - j.stop;
   double stop = 0;
   if (excess > 0) stop = -(x > 0 ? 1 : -1) * j.quadratic * excess * excess;
-  *conservative = spring + stop;
+  double limit = 0;
+  if (angle > j.limit_high)
+    limit = -j.limit_quadratic * (angle - j.limit_high) * (angle - j.limit_high);
+  if (angle < j.limit_low)
+    limit = j.limit_quadratic * (j.limit_low - angle) * (j.limit_low - angle);
+  *conservative = spring + stop + limit;
   if (!options_.dissipation) return *conservative;
   // Unloading: the excess shrinks (rate towards neutral).
   const double opening = x > 0 ? rate : -rate;
   stop *= 1 - j.dissipation * UnloadingBlend(opening, 0.05);
-  return spring + stop - j.viscous * rate;
+  // Beyond a limit, unloading is a rate back into the range (the limit torque's sign).
+  const double limit_opening = limit < 0 ? rate : -rate;
+  limit *= 1 - j.dissipation * UnloadingBlend(limit_opening, 0.05);
+  return spring + stop + limit - j.viscous * rate;
 }
 
 void OccupantModel::Evaluate(double t, const VectorQ& q, const VectorQ& qd, Evaluation* out) const {
@@ -249,19 +271,24 @@ void OccupantModel::Evaluate(double t, const VectorQ& q, const VectorQ& qd, Eval
       const Vector2d point = centre + r_el * (scaled / norm);
       const double depth = (sf.origin - point).dot(sf.normal);
       const double along = (point - sf.origin).dot(sf.tangent);
-      if (depth <= 0 || along < sf.s_min || along > sf.s_max) continue;
+      double slope = 0;
+      const double w = depth > 0 ? EdgeWeight(sf, along, &slope) : 0;
+      if (w <= 0) continue;
       const Vector2d p_f = sled.p + sled.r * point;  // formulation frame
       const Jacobian jp = k.PointJacobian(path_[i], p_f);
       const Vector2d v_rel = sled.r.transpose() * (jp * qd - sled.v);
       const double rate = -v_rel.dot(sf.normal), slip = v_rel.dot(sf.tangent);
       double elastic = 0;
-      const double fn = ElementForce(sf.law, sf.damping, options_.dissipation,
-                                     options_.unloading_speed, depth, rate, &elastic);
+      const double fn = w * ElementForce(sf.law, sf.damping, options_.dissipation,
+                                         options_.unloading_speed, depth, rate, &elastic);
+      elastic *= w;
+      // −∂(w E)/∂s along the tangent: conservative, zero inside the extent.
+      const double f_edge = -slope * sf.law.Energy(depth);
       double ft = 0;
       if (options_.dissipation && sf.friction > 0)
         ft = -sf.friction * fn * slip /
              std::sqrt(slip * slip + options_.slip_speed * options_.slip_speed);
-      const Vector2d force = sled.r * (fn * sf.normal + ft * sf.tangent);
+      const Vector2d force = sled.r * (fn * sf.normal + (ft + f_edge) * sf.tangent);
       rhs.noalias() += jp.transpose() * force;
       out->external_force[i] += force;
       out->power_dissipative += -(fn - elastic) * rate + ft * slip;
@@ -351,6 +378,9 @@ double OccupantModel::PotentialEnergy(const VectorQ& q) const {
     e += 0.5 * j.linear * x * x;
     const double excess = std::abs(x) - j.stop;
     if (excess > 0) e += j.quadratic * excess * excess * excess / 3;
+    const double angle = q[Coordinate(static_cast<int>(i))];
+    const double beyond = std::max(angle - j.limit_high, j.limit_low - angle);
+    if (beyond > 0) e += j.limit_quadratic * beyond * beyond * beyond / 3;
   }
   if (!options_.contacts) return e;
   const Environment& env = environment_;
@@ -367,7 +397,8 @@ double OccupantModel::PotentialEnergy(const VectorQ& q) const {
         centre + r_el * (Vector2d(el.a * el.a * d.x(), el.c * el.c * d.y()) / norm);
     const double depth = (sf.origin - point).dot(sf.normal);
     const double along = (point - sf.origin).dot(sf.tangent);
-    if (depth > 0 && along >= sf.s_min && along <= sf.s_max) e += sf.law.Energy(depth);
+    double slope = 0;
+    if (depth > 0) e += EdgeWeight(sf, along, &slope) * sf.law.Energy(depth);
   }
   for (const SphereContact& sc : env.sphere_contacts) {
     const Vector2d pa = k.pos[sc.segment_a] + PitchMatrix(k.theta[sc.segment_a]) * Xz(sc.centre_a);

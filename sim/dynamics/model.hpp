@@ -53,6 +53,11 @@ struct Surface {
   Eigen::Vector2d tangent = Eigen::Vector2d::UnitX();  ///< unit; normal = its turn towards −z
   Eigen::Vector2d normal = -Eigen::Vector2d::UnitY();  ///< unit, out of the surface
   double s_min = -1e9, s_max = 1e9;                    ///< extent along the tangent, m
+  /// Past an end of the extent the contact's elastic energy fades to zero over this distance
+  /// (smoothstep), so a loaded contact never switches off at an edge: the energy w(s) E(δ) is
+  /// continuous and its tangential gradient −E w'(s) pushes the body off the edge. 0: a sharp
+  /// edge (the contact simply ends there).
+  double edge_ramp = 0;  ///< m
   ForceLaw law;
   Damping damping;
   double friction = 0;  ///< Coulomb coefficient, regularised below `slip_speed`

@@ -43,6 +43,18 @@ JointResistance Joint(double linear_inlb_deg, double quadratic_inlb_deg2, double
   return j;
 }
 
+// The anatomical range of a joint (relative angles, deg; child pitch minus parent pitch, positive
+// swinging the child's lower end forward) with its stiff quadratic stop, N·m/rad². Not in the
+// GEBOD deck: the deck's stops are cones about the standing neutral, and here the soft stop is
+// centred on the seated posture, so without these a knee would hyperextend and a lumbar spine
+// fold without bound under 16 g.
+JointResistance Limited(JointResistance j, double low_deg, double high_deg, double quadratic) {
+  j.limit_low = low_deg * kDeg;
+  j.limit_high = high_deg * kDeg;
+  j.limit_quadratic = quadratic;
+  return j;
+}
+
 ContactEllipse Ellipse(std::string name, const Vector3d& centre, double a_in, double c_in,
                        double pitch_deg) {
   return {std::move(name), centre, a_in * kInch, c_in * kInch, pitch_deg * kDeg};
@@ -96,7 +108,7 @@ std::vector<SegmentData> Gebod50thMale() {
     seg.inertia = Principal(4.3586, 3.2111, 2.7229, 14.4);
     // The pelvis and waist joints in series (both 10 in·lb/deg² beyond 20 deg): the lumbar
     // joint's stop is their sum and its quadratic coefficient a quarter.
-    seg.joint = Joint(10, 2.5, 40);
+    seg.joint = Limited(Joint(10, 2.5, 40), -60, 25, 20000);
     seg.ellipses = {Ellipse("thorax", In(0, 0, -0.136), 4.826, 7.122, 14.4)};
     s.push_back(seg);
   }
@@ -108,7 +120,7 @@ std::vector<SegmentData> Gebod50thMale() {
     seg.joint_in_child = In(-0.93, 0, 1.46);
     seg.mass = 2.26 * kPoundMass;
     seg.inertia = Principal(0.0154, 0.0185, 0.0231);
-    seg.joint = Joint(6, 5, 25);
+    seg.joint = Limited(Joint(6, 5, 25), -55, 35, 3000);
     seg.ellipses = {Ellipse("neck", In(-0.480, 0, 1.179), 2.402, 4.384, 0)};
     s.push_back(seg);
   }
@@ -120,7 +132,7 @@ std::vector<SegmentData> Gebod50thMale() {
     seg.joint_in_child = In(-0.83, 0, 1.93);
     seg.mass = 9.29 * kPoundMass;
     seg.inertia = Principal(0.1808, 0.2063, 0.1340, 36);
-    seg.joint = Joint(4, 5, 25);
+    seg.joint = Limited(Joint(4, 5, 25), -45, 25, 2000);
     seg.ellipses = {Ellipse("skull", In(-2.224, 0, -0.346), 3.912, 5.683, 36)};
     s.push_back(seg);
   }
@@ -138,7 +150,7 @@ std::vector<SegmentData> Gebod50thMale() {
     seg.joint_in_child = In(-0.32, -1.96, -7.55);
     seg.mass = 21.03 * kPoundMass;
     seg.inertia = Principal(1.3844, 1.4593, 0.3829);
-    seg.joint = Joint(2, 10, 70);
+    seg.joint = Limited(Joint(2, 10, 70), -20, 120, 10000);
     seg.ellipses = {Ellipse("thigh", In(0, -0.327, 0.498), 3.372, 11.729, 0)};
     right.push_back(seg);
   }
@@ -154,7 +166,7 @@ std::vector<SegmentData> Gebod50thMale() {
     seg.inertia = Principal(0.5118, 0.5196, 0.0600) + Shift(m_ll, -ll) +
                   r_foot * Principal(0.0397, 0.0376, 0.0072, 8.4) * r_foot.transpose() +
                   Shift(m_f, foot_in_ll - ll);
-    seg.joint = Joint(1, 1.8, 60);
+    seg.joint = Limited(Joint(1, 1.8, 60), -150, 0, 20000);
     const double foot_pitch = 90 + kAnkleFlexionDeg + 8.4;
     seg.ellipses = {Ellipse("shank", In(0.932, -1.152, 0.923) - ll, 2.329, 10.257, 0),
                     Ellipse("foot", foot_in_ll + r_foot * In(-0.016, -0.659, 0) - ll, 1.390, 5.323,
@@ -181,7 +193,7 @@ std::vector<SegmentData> Gebod50thMale() {
     seg.joint_in_child = In(-0.51, 0.30, -7.08);
     seg.mass = 4.05 * kPoundMass;
     seg.inertia = Principal(0.2667, 0.2654, 0.0154);
-    seg.joint = Joint(2, 1.8, 70);
+    seg.joint = Limited(Joint(2, 1.8, 70), 0, 150, 500);
     seg.ellipses = {Ellipse("forearm", In(0, 0.609, 0.571), 1.764, 8.633, 0)};
     right.push_back(seg);
   }

@@ -36,6 +36,11 @@ struct JointResistance {
   double stop = 0;         ///< rad either side of neutral
   double viscous = 0;      ///< N·m·s/rad
   double dissipation = 0;  ///< fraction of stop torque removed on unloading (0..1)
+  /// Anatomical range of the relative joint angle itself (rad, not about neutral), with a stiff
+  /// quadratic stop beyond it (N·m/rad²): a knee does not hyperextend, a lumbar spine or a hip
+  /// flexes so far and no further, whatever the posture the soft ±stop is centred on.
+  double limit_low = -1e9, limit_high = 1e9;
+  double limit_quadratic = 0;
 };
 
 struct SegmentData {

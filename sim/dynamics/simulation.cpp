@@ -85,6 +85,8 @@ Environment BuildEnvironment(const SimulationConfig& config,
     s.normal = Dir(normal_pitch_deg);
     s.s_min = s_min;
     s.s_max = s_max;
+    // Bounded surfaces end in a rounded edge: contact fades out over an inch and a half.
+    if (s_min > -1e8 || s_max < 1e8) s.edge_ramp = 1.5 * kInch;
     s.law = c.law;
     s.damping = c.damping;
     s.friction = c.friction;
@@ -190,11 +192,12 @@ Environment BuildEnvironment(const SimulationConfig& config,
     env.belts.push_back(b);
   };
   if (config.restraint != Restraint::kNone) {
-    // Across the front of the pelvis over the iliac crests, so that the strap's line of action
-    // passes near the pelvis mass centre (a point low on the pelvis rolls it forward out of
-    // the belt).
+    // Over the iliac crests, placed so that the strap's line of action (down and aft to the
+    // anchor) passes close to the pelvis mass centre: a point 4 in ahead of the centre made the
+    // strap's downward pull a lever that rolled the pelvis 127 deg forward under the belt, a
+    // point low on the pelvis rolls it out of the belt (submarining).
     belt("lap_belt", config.lap_anchor, "lower_torso",
-         segments[0].ellipses[0].centre + Eigen::Vector3d(4.0, 0, -2.0) * kInch, config.lap_law);
+         segments[0].ellipses[0].centre + Eigen::Vector3d(1.0, 0, -4.0) * kInch, config.lap_law);
   }
   if (config.restraint == Restraint::kLapShoulder) {
     belt("shoulder_belt", config.shoulder_anchor, "upper_torso",
