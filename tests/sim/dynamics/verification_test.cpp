@@ -157,5 +157,125 @@ TEST(Verification, SledMotionAndPseudoForceGiveTheSameRelativeMotion) {
               1e-3 * PeakAbs(ground, "head_ar_g"));
 }
 
+// A massive lower torso held still (1e6 kg on a pre-stretched strap at its mass centre) carries
+// the right thigh and lower leg, the knee made rigid by a stiff spring, every other joint free:
+// the thigh + leg is a compound pendulum about the hip, T = 2π √(I_hip / (m g d)) for a small
+// swing. The other limbs swing too but cannot move the support.
+TEST(Verification, SingleSegmentPendulumPeriod) {
+  auto segments = Gebod50thMale();
+  segments[0].mass = 1e6;
+  segments[0].inertia = Eigen::Matrix3d::Identity() * 1e6;
+  for (auto& seg : segments) {
+    seg.joint = JointResistance{};
+    if (seg.name == "right_lower_leg") seg.joint.linear = 2e4;
+  }
+  const SimulationConfig c;
+  VectorQ q = PostureCoordinates(c.posture, segments);
+  ModelOptions o;
+  o.dissipation = false;
+  Environment env;
+  Belt strap;
+  strap.anchor = q.head<2>() - Eigen::Vector2d(0, 1.0);
+  strap.segment = 0;
+  strap.law.k1 = 1e12;
+  strap.rest_length = 1.0 - segments[0].mass * o.gravity / strap.law.k1;
+  env.belts.push_back(strap);
+  const int thigh = 4, leg = 5;
+  ASSERT_EQ(segments[thigh].name, "right_thigh");
+  ASSERT_EQ(segments[leg].name, "right_lower_leg");
+  OccupantModel model(segments, env, o);
+  model.SetNeutral(q);
+  // Hip, combined centre and the angle of the centre ahead of the vertical through the hip.
+  auto state = [&](const VectorQ& qq, Eigen::Vector2d* hip, Eigen::Vector2d* centre) {
+    std::vector<Eigen::Vector2d> p;
+    std::vector<double> pitch;
+    model.SledFramePlacement(0, qq, &p, &pitch);
+    const Eigen::Vector3d& jc = segments[thigh].joint_in_child;
+    *hip = p[thigh] + PitchMatrix(pitch[thigh]) * Eigen::Vector2d(jc.x(), jc.z());
+    const double m = segments[thigh].mass + segments[leg].mass;
+    *centre = (segments[thigh].mass * p[thigh] + segments[leg].mass * p[leg]) / m;
+    const Eigen::Vector2d r = *centre - *hip;
+    return std::atan2(r.x(), r.y());
+  };
+  Eigen::Vector2d hip, centre;
+  const double amplitude = 1.0 * 3.14159265358979323846 / 180;
+  q[OccupantModel::Coordinate(thigh)] -= state(q, &hip, &centre) - amplitude;
+  model.SetNeutral(q);  // the knee's spring holds this knee angle
+  double alpha = state(q, &hip, &centre);
+  ASSERT_NEAR(alpha, amplitude, 1e-12);
+  // Closed form from the segment data.
+  std::vector<Eigen::Vector2d> p;
+  std::vector<double> pitch;
+  model.SledFramePlacement(0, q, &p, &pitch);
+  const double m = segments[thigh].mass + segments[leg].mass;
+  double inertia = 0;
+  for (int i : {thigh, leg})
+    inertia += segments[i].inertia(1, 1) + segments[i].mass * (p[i] - hip).squaredNorm();
+  const double expected =
+      2 * 3.14159265358979323846 * std::sqrt(inertia / (m * o.gravity * (centre - hip).norm()));
+  // Time the downward crossings of the vertical (linear interpolation between steps).
+  IntegratorState s;
+  s.q = q;
+  const double h = 2e-4;
+  std::vector<double> crossings;
+  while (s.t < 3.5 * expected && crossings.size() < 3) {
+    const double before = alpha;
+    StepRk4(model, h, &s);
+    alpha = state(s.q, &hip, &centre);
+    if (before > 0 && alpha <= 0) crossings.push_back(s.t - h * alpha / (alpha - before));
+  }
+  ASSERT_EQ(crossings.size(), 3u);
+  const double period = (crossings[2] - crossings[0]) / 2;
+  std::printf("pendulum period %.6f s, closed form %.6f s (%.2e relative)\n", period, expected,
+              period / expected - 1);
+  EXPECT_NEAR(period / expected, 1.0, 1e-3);
+}
+
+// The pelvis ellipse, centred on a massive lower torso (1e6 kg, so that the limbs hanging on it
+// do not matter), dropped at 1 m/s without gravity on a plane with restitution e: the rebound
+// speed is e times the impact speed, and the energy never increases on the way.
+TEST(Verification, EllipsoidDropReboundsWithTheSetRestitution) {
+  auto segments = Gebod50thMale();
+  segments[0].mass = 1e6;
+  segments[0].ellipses[0].centre = Eigen::Vector3d::Zero();
+  segments[0].ellipses[0].pitch = 0;
+  const SimulationConfig c;
+  VectorQ q = PostureCoordinates(c.posture, segments);
+  q[2] = 0;  // ellipse axes along the plane: it lands on the point under its centre
+  for (const double restitution : {0.3, 0.6, 0.9}) {
+    Environment env;
+    Surface floor;
+    floor.name = "floor";
+    floor.origin = Eigen::Vector2d(0, q[1] + segments[0].ellipses[0].c + 0.01);
+    floor.tangent = Eigen::Vector2d::UnitX();
+    floor.normal = -Eigen::Vector2d::UnitY();
+    floor.law.k1 = 1e10;  // a 31 ms contact for 1e6 kg
+    floor.damping.hysteresis = 1 - restitution * restitution;
+    env.surfaces.push_back(floor);
+    env.contacts.push_back({0, 0, 0});
+    ModelOptions o;
+    o.gravity = 0;
+    OccupantModel model(segments, env, o);
+    model.SetNeutral(q);
+    IntegratorState s;
+    s.q = q;
+    s.qd[1] = 1.0;  // +z: down
+    double energy = model.KineticEnergy(s.q, s.qd) + model.PotentialEnergy(s.q);
+    const double e0 = energy;
+    double worst_gain = 0;
+    for (int k = 0; k < 1000; ++k) {
+      StepRk4(model, 1e-4, &s);
+      const double e = model.KineticEnergy(s.q, s.qd) + model.PotentialEnergy(s.q);
+      worst_gain = std::max(worst_gain, (e - energy) / e0);
+      energy = e;
+    }
+    const double ratio = -s.qd[1] / 1.0;
+    std::printf("restitution %.2f: rebound ratio %.5f, largest step gain %.2e of E0\n", restitution,
+                ratio, worst_gain);
+    EXPECT_NEAR(ratio, restitution, 2e-3 * restitution);
+    EXPECT_LE(worst_gain, 1e-9);
+  }
+}
+
 }  // namespace
 }  // namespace crashreel::dynamics
