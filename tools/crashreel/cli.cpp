@@ -21,6 +21,7 @@
 #include "tools/crashreel/injury_commands.hpp"
 #include "tools/crashreel/render_setup.hpp"
 #include "tools/crashreel/scene_setup.hpp"
+#include "tools/crashreel/simulate_command.hpp"
 
 namespace crashreel::cli {
 
@@ -39,6 +40,8 @@ constexpr const char* kUsage =
     "  still SCENE.yaml --time T -o OUT.png report still at simulation time T (or --frame N);\n"
     "                                       several --time/--frame with {t} or {frame} in OUT\n"
     "  info SCENE.yaml                      validate and summarise the scene\n"
+    "  simulate CONFIG.yaml -o RUN_DIR      planar occupant run (assets/runs/*.yaml): poses.csv,\n"
+    "           [--quiet]                   sled.csv, channels.csv, summary.json, scene.yaml\n"
     "\n"
     "injury criteria (channel CSV: time_s, then <name>_<unit> columns; README):\n"
     "  hic FILE.csv                         HIC of the head resultant (head_ax/ay/az), or of\n"
@@ -460,11 +463,13 @@ int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     }
     if (command == "info") return Info(Parse(command, args, flags), out);
     if (command == "demo") return Demo(Parse(command, args, {{"--output", true}}), out);
+    if (command == "simulate")
+      return SimulateCommand(Parse(command, args, SimulateFlags()), out, AssetDir());
     if (command == "hic") return HicCommand(Parse(command, args, HicFlags()), out);
     if (command == "criteria") return CriteriaCommand(Parse(command, args, CriteriaFlags()), out);
     if (command == "padding") return PaddingCommand(Parse(command, args, PaddingFlags()), out);
-    std::vector<std::string_view> commands = {"demo", "render",   "still",  "info",
-                                              "hic",  "criteria", "padding"};
+    std::vector<std::string_view> commands = {"demo", "render",   "still",   "info",
+                                              "hic",  "criteria", "padding", "simulate"};
     std::string message = "unknown command '" + command + "'";
     if (const auto near = NearestWord(command, commands))
       message += " (did you mean '" + *near + "'?)";

@@ -1,0 +1,245 @@
+#include "io/sim_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "io/text.hpp"
+#include "sim/kinematics/error.hpp"
+
+namespace crashreel {
+namespace {
+
+using namespace dynamics;
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+int Line(const YAML::Node& node) { return node.Mark().line + 1; }
+
+class ConfigReader {
+ public:
+  explicit ConfigReader(std::string name) : name_(std::move(name)) {}
+
+  [[noreturn]] void Fail(const YAML::Node& node, const std::string& message) const {
+    throw Error(name_, Line(node), message);
+  }
+
+  // Every entry of a map, refusing repeated keys and keys not in `allowed`.
+  void ForEach(const YAML::Node& map, const std::string& where,
+               const std::vector<std::string_view>& keys,
+               const std::function<void(const std::string&, const YAML::Node&)>& handle) const {
+    if (!map.IsMap()) Fail(map, where + " must be a map of keys");
+    std::map<std::string, int> seen;
+    for (const auto& entry : map) {
+      const std::string key = entry.first.as<std::string>();
+      if (const auto [it, inserted] = seen.try_emplace(key, Line(entry.first)); !inserted)
+        Fail(entry.first, "key '" + key + "' repeats line " + std::to_string(it->second));
+      if (!IsOneOf(key, keys)) {
+        std::string message = "unknown key '" + key + "' in " + where;
+        if (const auto near = NearestWord(key, keys)) {
+          message += " (did you mean '" + *near + "'?)";
+        } else {
+          std::string list;
+          for (auto k : keys) list += (list.empty() ? "" : ", ") + std::string(k);
+          message += " (known keys: " + list + ")";
+        }
+        Fail(entry.first, message);
+      }
+      handle(key, entry.second);
+    }
+  }
+
+  double Number(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) Fail(node, key + " must be a number");
+    const auto v = ParseDouble(node.Scalar());
+    if (!v || !std::isfinite(*v))
+      Fail(node, key + " is not a finite number: '" + node.Scalar() + "'");
+    return *v;
+  }
+  double Positive(const YAML::Node& node, const std::string& key) const {
+    const double v = Number(node, key);
+    if (!(v > 0)) Fail(node, key + " must be greater than 0, got " + node.Scalar());
+    return v;
+  }
+  double NonNegative(const YAML::Node& node, const std::string& key) const {
+    const double v = Number(node, key);
+    if (v < 0) Fail(node, key + " must not be negative, got " + node.Scalar());
+    return v;
+  }
+  double Within(const YAML::Node& node, const std::string& key, double lo, double hi) const {
+    const double v = Number(node, key);
+    if (v < lo || v > hi)
+      Fail(node,
+           key + " must be from " + Format(lo) + " to " + Format(hi) + ", got " + node.Scalar());
+    return v;
+  }
+  std::string Choice(const YAML::Node& node, const std::string& key,
+                     const std::vector<std::string_view>& list) const {
+    if (!node.IsScalar()) Fail(node, key + " must be a text value");
+    if (!IsOneOf(node.Scalar(), list)) Fail(node, OneOfMessage(key, node.Scalar(), list));
+    return node.Scalar();
+  }
+
+ private:
+  static std::string Format(double v) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%g", v);
+    return buffer;
+  }
+  std::string name_;
+};
+
+CushionConfig ReadContact(const ConfigReader& r, const YAML::Node& node, CushionConfig c) {
+  std::string law = "polynomial";
+  if (node.IsMap() && node["law"])
+    law = r.Choice(node["law"], "law", {"polynomial", "exponential"});
+  const bool exponential = law == "exponential";
+  ForceLaw f;
+  f.kind = exponential ? ForceLaw::Kind::kExponential : ForceLaw::Kind::kPolynomial;
+  Damping d = c.damping;
+  if (exponential) d.hysteresis = 0;
+  bool has_a = false, has_b = false, has_k1 = false;
+  r.ForEach(node, "contact",
+            {"law", "A_lb", "B_per_in", "C0_lb_s_in", "k1_lb_in", "k3_lb_in3", "restitution",
+             "c_lb_s_in", "friction"},
+            [&](const std::string& key, const YAML::Node& v) {
+              const bool exp_key = key == "A_lb" || key == "B_per_in" || key == "C0_lb_s_in";
+              const bool poly_key = key == "k1_lb_in" || key == "k3_lb_in3" || key == "c_lb_s_in";
+              if ((exp_key && !exponential) || (poly_key && exponential))
+                r.Fail(v, key + " does not apply to the " + law + " law");
+              if (key == "A_lb") f.A = r.Positive(v, key) * kPoundForce, has_a = true;
+              if (key == "B_per_in") f.B = r.Positive(v, key) / kInch, has_b = true;
+              if (key == "C0_lb_s_in") d.viscous = r.NonNegative(v, key) * kPoundForce / kInch;
+              if (key == "k1_lb_in") f.k1 = r.Positive(v, key) * kPoundForce / kInch, has_k1 = true;
+              if (key == "k3_lb_in3")
+                f.k3 = r.NonNegative(v, key) * kPoundForce / (kInch * kInch * kInch);
+              if (key == "c_lb_s_in") d.viscous = r.NonNegative(v, key) * kPoundForce / kInch;
+              if (key == "restitution") {
+                const double e = r.Within(v, key, 0, 1);
+                d.hysteresis = 1 - e * e;
+              }
+              if (key == "friction") c.friction = r.Within(v, key, 0, 2);
+            });
+  if (exponential && (!has_a || !has_b))
+    r.Fail(node, "the exponential law needs A_lb and B_per_in");
+  if (!exponential && !has_k1) {
+    f.k1 = c.law.k1;
+    if (f.k3 == 0) f.k3 = c.law.k3;
+  }
+  c.law = f;
+  c.damping = d;
+  return c;
+}
+
+}  // namespace
+
+SimConfigFile ParseSimConfig(const std::string& text, const std::string& name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw Error(name, e.mark.line + 1, "YAML syntax error: " + e.msg);
+  }
+  if (!root.IsDefined() || root.IsNull()) throw Error(name, 0, "empty file");
+  ConfigReader r(name);
+  if (!root.IsMap()) r.Fail(root, "expected a map of keys at the top level");
+  SimConfigFile out;
+  SimulationConfig& c = out.config;
+  c.front = FrontKind::kNone;  // nothing ahead unless the config says so
+  std::optional<double> speed, pitch;
+  const NamedPulse* row = nullptr;
+  bool has_pulse = false;
+  r.ForEach(
+      root, "the simulation config",
+      {"pulse", "initial_speed_ft_s", "pitch_deg", "duration_ms", "step_ms", "output_ms",
+       "settle_ms", "restraint", "belt_slack_in", "ahead"},
+      [&](const std::string& key, const YAML::Node& v) {
+        if (key == "pulse") {
+          has_pulse = true;
+          if (v.IsScalar()) {
+            std::vector<std::string_view> names;
+            for (const NamedPulse& p : NamedPulses()) names.push_back(p.name);
+            if (!IsOneOf(v.Scalar(), names)) r.Fail(v, OneOfMessage("pulse", v.Scalar(), names));
+            row = FindNamedPulse(v.Scalar());
+            out.pulse_name = v.Scalar();
+            return;
+          }
+          r.ForEach(v, "pulse", {"triangle", "trapezoid"},
+                    [&](const std::string& kind, const YAML::Node& p) {
+                      if (!out.pulse_name.empty()) r.Fail(p, "give one pulse shape");
+                      out.pulse_name = kind;
+                      std::map<std::string, double> x;
+                      const auto keys =
+                          kind == "triangle"
+                              ? std::vector<std::string_view>{"peak_g", "rise_ms", "duration_ms"}
+                              : std::vector<std::string_view>{"peak_g", "rise_ms", "plateau_ms",
+                                                              "fall_ms"};
+                      r.ForEach(p, kind, keys, [&](const std::string& k, const YAML::Node& n) {
+                        x[k] = k == "peak_g" ? r.Within(n, k, 0.01, 500) : r.Positive(n, k) / 1000;
+                      });
+                      for (auto k : keys)
+                        if (!x.count(std::string(k))) r.Fail(p, kind + " needs " + std::string(k));
+                      const double peak = x["peak_g"] * kStandardGravity;
+                      if (kind == "triangle") {
+                        if (x["duration_ms"] <= x["rise_ms"])
+                          r.Fail(p, "triangle duration_ms must exceed rise_ms");
+                        c.sled.pulse = Pulse::Triangle(peak, x["rise_ms"], x["duration_ms"]);
+                      } else {
+                        c.sled.pulse =
+                            Pulse::Trapezoid(peak, x["rise_ms"], x["plateau_ms"], x["fall_ms"]);
+                      }
+                    });
+        }
+        if (key == "initial_speed_ft_s") speed = r.Within(v, key, 0, 300) * 12 * kInch;
+        if (key == "pitch_deg") pitch = r.Within(v, key, -90, 90) * kDeg;
+        if (key == "duration_ms") c.duration = r.Within(v, key, 1, 2000) / 1000;
+        if (key == "step_ms") c.step = r.Within(v, key, 0.001, 1) / 1000;
+        if (key == "output_ms") c.output_interval = r.Within(v, key, 0.1, 100) / 1000;
+        if (key == "settle_ms") c.settle = r.Within(v, key, 0, 2000) / 1000;
+        if (key == "belt_slack_in") c.belt_slack = r.Within(v, key, 0, 12) * kInch;
+        if (key == "restraint") {
+          const std::string s = r.Choice(v, key, {"none", "lap", "lap-shoulder"});
+          c.restraint = s == "none"  ? Restraint::kNone
+                        : s == "lap" ? Restraint::kLap
+                                     : Restraint::kLapShoulder;
+        }
+        if (key == "ahead") {
+          r.ForEach(
+              v, "ahead", {"kind", "row_pitch_in", "contact"},
+              [&](const std::string& k, const YAML::Node& n) {
+                if (k == "kind") {
+                  const std::string s = r.Choice(n, "ahead kind", {"none", "seat", "bulkhead"});
+                  c.front = s == "none"   ? FrontKind::kNone
+                            : s == "seat" ? FrontKind::kSeatBack
+                                          : FrontKind::kBulkhead;
+                }
+                if (k == "row_pitch_in") c.row_pitch = r.Within(n, k, 20, 80) * kInch;
+                if (k == "contact") c.front_contact = ReadContact(r, n, c.front_contact);
+              });
+        }
+      });
+  if (!has_pulse) r.Fail(root, "the config needs a pulse (e.g. pulse: far25-562-test2)");
+  if (row) {
+    c.sled.pulse =
+        Pulse::IdealTriangle(row->delta_v_ft_s * 12 * kInch, row->peak_g, row->time_to_peak_s);
+    if (!speed) speed = row->delta_v_ft_s * 12 * kInch;
+    if (!pitch) pitch = row->seat_pitch_deg * kDeg;
+  }
+  if (!speed) r.Fail(root, "initial_speed_ft_s is required with a triangle or trapezoid pulse");
+  if (*speed < c.sled.pulse.DeltaV() - 1e-9)
+    r.Fail(root, "initial_speed_ft_s is below the pulse's delta-v (the sled would reverse)");
+  c.sled.initial_speed = *speed;
+  c.sled.pitch = pitch.value_or(0);
+  if (c.output_interval < c.step) r.Fail(root, "output_ms must not be shorter than step_ms");
+  return out;
+}
+
+SimConfigFile ReadSimConfig(const std::filesystem::path& path) {
+  return ParseSimConfig(ReadTextFile(path.string()), path.string());
+}
+
+}  // namespace crashreel

@@ -1,0 +1,229 @@
+#include "tools/crashreel/simulate_command.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "io/output_file.hpp"
+#include "io/sim_config.hpp"
+#include "sim/injury/criteria.hpp"
+#include "sim/injury/far.hpp"
+#include "sim/injury/hic.hpp"
+#include "sim/kinematics/error.hpp"
+
+namespace crashreel::cli {
+namespace {
+
+using dynamics::kInch;
+using dynamics::kPoundForce;
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+std::string Num(double v, const char* format = "%.6g") {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, v);
+  return buffer;
+}
+
+void WriteText(const std::filesystem::path& path, const std::string& text) {
+  OutputFile file(path);
+  {
+    std::ofstream f(file.temp_path(), std::ios::binary);
+    f << text;
+    f.flush();
+    if (!f) throw Error(path.string(), 0, "cannot write");
+  }
+  file.Commit();
+}
+
+double PeakOf(const dynamics::RunResult& r, const std::string& name) {
+  double p = 0;
+  if (const dynamics::Channel* c = r.Find(name))
+    for (double v : c->values) p = std::max(p, v);
+  return p;
+}
+
+// The simulation's channel names as the criteria command reads them (SAE J211 signs: the
+// lumbar z force is negative in compression; the shoulder belt is the upper-torso strap). A
+// contact's force and deflection get distinct names (the reader keys columns by name without
+// the unit).
+std::string ColumnName(const dynamics::RunResult& r, const std::string& name) {
+  if (name == "shoulder_belt_lb") return "torso_strap_lb";
+  const auto base = [&](std::size_t unit) { return name.substr(0, name.size() - unit); };
+  if (name.ends_with("_in")) return base(3) + "_deflection_in";
+  if (name.ends_with("_lb") && r.Find(base(3) + "_in")) return base(3) + "_force_lb";
+  return name;
+}
+
+}  // namespace
+
+std::vector<Flag> SimulateFlags() { return {{"--output", true}, {"--quiet", false}}; }
+
+dynamics::RunResult WriteRun(const dynamics::SimulationConfig& config, const std::string& title,
+                             const std::filesystem::path& dir, const std::filesystem::path& assets,
+                             bool progress, RunSummary* summary) {
+  int last_percent = -1;
+  const auto report = [&](double f) {
+    const int percent = static_cast<int>(f * 100);
+    if (!progress || percent / 10 == last_percent / 10) return;
+    last_percent = percent;
+    std::fprintf(stderr, "\rsimulating %3d %%", percent);
+    if (percent >= 100) std::fprintf(stderr, "\n");
+  };
+  const dynamics::RunResult r = dynamics::Simulate(config, report);
+  if (progress && last_percent < 100) std::fprintf(stderr, "\rsimulating 100 %%\n");
+
+  // poses.csv: segment mass-centre frames in the sled frame, inches and Bryant degrees.
+  std::string poses = "time_s,segment,x_in,y_in,z_in,phi1_deg,phi2_deg,phi3_deg\n";
+  for (std::size_t k = 0; k < r.pose_times.size(); ++k)
+    for (std::size_t i = 0; i < r.segment_names.size(); ++i)
+      poses += Num(r.pose_times[k], "%.4f") + "," + r.segment_names[i] + "," +
+               Num(r.pose_position[k][i].x() / kInch, "%.4f") + "," +
+               Num(r.lateral[i] / kInch, "%.4f") + "," +
+               Num(r.pose_position[k][i].y() / kInch, "%.4f") + ",0," +
+               Num(r.pose_pitch[k][i] * kRadToDeg, "%.4f") + ",0\n";
+  WriteText(dir / "poses.csv", poses);
+
+  std::string sled = "time_s,segment,x_in,y_in,z_in,phi1_deg,phi2_deg,phi3_deg\n";
+  for (std::size_t k = 0; k < r.pose_times.size(); ++k) {
+    // The track runs along ground +x; a pitched sled turns about its own origin.
+    sled += Num(r.pose_times[k], "%.4f") + ",sled," + Num(r.sled_position[k] / kInch, "%.4f") +
+            ",0,0,0," + Num(r.sled_pitch * kRadToDeg, "%.4f") + ",0\n";
+  }
+  WriteText(dir / "sled.csv", sled);
+
+  std::string channels = "time_s";
+  for (const dynamics::Channel& c : r.channels) channels += "," + ColumnName(r, c.name);
+  channels += "\n";
+  for (std::size_t k = 0; k < r.channel_times.size(); ++k) {
+    channels += Num(r.channel_times[k], "%.4f");
+    for (const dynamics::Channel& c : r.channels) channels += "," + Num(c.values[k], "%.6g");
+    channels += "\n";
+  }
+  WriteText(dir / "channels.csv", channels);
+
+  // Criteria of the unfiltered model signals (the model has no sensor noise; `crashreel
+  // criteria RUN/channels.csv` applies the SAE J211 filters).
+  RunSummary s;
+  const std::vector<double>& t = r.channel_times;
+  const std::vector<double>& head = r.Find("head_ar_g")->values;
+  const std::vector<double>& chest = r.Find("chest_ar_g")->values;
+  const injury::HicResult hic = injury::Hic(t, head);
+  s.hic = hic.hic;
+  s.hic_t1 = hic.t1;
+  s.hic_t2 = hic.t2;
+  s.si = injury::SeverityIndex(t, head);
+  s.head_clip3ms_g = injury::ClipCumulative(t, head);
+  s.chest_clip3ms_g = injury::ClipCumulative(t, chest);
+  s.head_peak_g = PeakOf(r, "head_ar_g");
+  s.chest_peak_g = PeakOf(r, "chest_ar_g");
+  s.pelvis_peak_g = PeakOf(r, "pelvis_ar_g");
+  s.lap_belt_peak_lb = PeakOf(r, "lap_belt_lb");
+  s.shoulder_belt_peak_lb = PeakOf(r, "shoulder_belt_lb");
+  s.lumbar_compression_lb = PeakOf(r, "lumbar_compression_lb");
+  injury::FarMeasures far;
+  // FAR: HIC over the head contact when there is one, else over the whole record.
+  if (r.head_strike) {
+    const double t0 = r.head_strike_time, t1 = std::max(r.head_contact_end, t0 + 2e-4);
+    far.hic = injury::Hic(t, head, injury::HicOptions{injury::kUnlimitedWindow, t0, t1}).hic;
+  } else {
+    far.hic = injury::Hic(t, head, injury::HicOptions{injury::kUnlimitedWindow, {}, {}}).hic;
+  }
+  far.lumbar_compression_lb = s.lumbar_compression_lb;
+  if (r.Find("shoulder_belt_lb")) far.strap_tension_lb.push_back(s.shoulder_belt_peak_lb);
+  std::string checks;
+  for (const injury::FarCheck& c : injury::FarChecks(far)) {
+    s.far_pass = s.far_pass && c.pass;
+    s.far_text += "  " + c.measure + " " + Num(c.value, "%.1f") + (c.unit.empty() ? "" : " ") +
+                  c.unit + (c.pass ? " <= " : " > ") + Num(c.limit, "%g") +
+                  (c.pass ? "  pass\n" : "  FAIL\n");
+    checks += std::string(checks.empty() ? "" : ", ") + "{\"measure\": \"" + c.measure +
+              "\", \"value\": " + Num(c.value) + ", \"limit\": " + Num(c.limit) +
+              ", \"pass\": " + (c.pass ? "true" : "false") + "}";
+  }
+  std::ostringstream j;
+  j << "{\n  \"title\": \"" << title << "\",\n"
+    << "  \"duration_s\": " << Num(config.duration) << ",\n"
+    << "  \"filter\": \"none (model signals)\",\n"
+    << "  \"hic36\": {\"hic\": " << Num(s.hic) << ", \"t1\": " << Num(s.hic_t1)
+    << ", \"t2\": " << Num(s.hic_t2) << "},\n"
+    << "  \"si\": " << Num(s.si) << ",\n"
+    << "  \"head_clip3ms_g\": " << Num(s.head_clip3ms_g) << ",\n"
+    << "  \"chest_clip3ms_g\": " << Num(s.chest_clip3ms_g) << ",\n"
+    << "  \"peaks\": {\"head_g\": " << Num(s.head_peak_g)
+    << ", \"chest_g\": " << Num(s.chest_peak_g) << ", \"pelvis_g\": " << Num(s.pelvis_peak_g)
+    << ", \"lap_belt_lb\": " << Num(s.lap_belt_peak_lb)
+    << ", \"shoulder_belt_lb\": " << Num(s.shoulder_belt_peak_lb)
+    << ", \"lumbar_compression_lb\": " << Num(s.lumbar_compression_lb) << "},\n"
+    << "  \"far\": {\"pass\": " << (s.far_pass ? "true" : "false") << ", \"checks\": [" << checks
+    << "]},\n"
+    << "  \"max_head_excursion_in\": " << Num(r.head_excursion / kInch) << ",\n"
+    << "  \"head_strike\": ";
+  if (r.head_strike)
+    j << "{\"with\": \"" << r.head_strike_with << "\", \"t\": " << Num(r.head_strike_time)
+      << ", \"speed_ft_s\": " << Num(r.head_strike_speed / (12 * kInch))
+      << ", \"contact_end\": " << Num(r.head_contact_end) << "},\n";
+  else
+    j << "null,\n";
+  j << "  \"energy_residual_of_peak_ke\": " << Num(r.energy_error) << "\n}\n";
+  s.json = j.str();
+  WriteText(dir / "summary.json", s.json);
+
+  // scene.yaml: the default assets by absolute path.
+  const std::filesystem::path a = std::filesystem::absolute(assets);
+  std::string scene = "# " + title + ": written by crashreel simulate\n";
+  scene += "poses: poses.csv\nsled: sled.csv\n";
+  scene += "occupant: " + (a / "occupants" / "50th-male" / "occupant.yaml").string() + "\n";
+  scene += "units: in\nobjects:\n";
+  scene += "  - { name: seat, geometry: " + (a / "seats" / "seat.obj").string() +
+           ", attach: sled, color: \"#6f7684\", units: in }\n";
+  scene += "  - { name: floor, geometry: " + (a / "seats" / "floor.obj").string() +
+           ", attach: sled, color: \"#c3c7cf\", units: in }\n";
+  if (config.front == dynamics::FrontKind::kBulkhead)
+    scene += "  - { name: bulkhead, geometry: " + (a / "seats" / "bulkhead.obj").string() +
+             ", attach: sled, position: [" + Num(config.row_pitch / kInch) +
+             ", 0, 0], color: \"#9aa1ad\", units: in }\n";
+  if (config.front == dynamics::FrontKind::kSeatBack)
+    scene += "seat2: { row_pitch: " + Num(config.row_pitch / kInch) + " }\n";
+  scene += "view: { mode: shaded, ref: sled, background: \"#ffffff\" }\n";
+  scene += "camera: { preset: side, projection: ortho }\n";
+  scene += "output: { size: [1280, 720], fps: 30, slowdown: 20 }\n";
+  scene += "overlay: { time: true }\n";
+  WriteText(dir / "scene.yaml", scene);
+  if (summary) *summary = s;
+  return r;
+}
+
+int SimulateCommand(const Arguments& a, std::ostream& out, const std::filesystem::path& assets) {
+  if (a.positional.size() != 1) throw UsageError("simulate needs one CONFIG.yaml");
+  const auto* output = a.Value("--output");
+  if (!output) throw UsageError("simulate needs -o RUN_DIR");
+  const SimConfigFile file = ReadSimConfig(a.positional[0]);
+  const std::filesystem::path dir = *output;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error(dir.string(), 0, "cannot create the run folder: " + ec.message());
+  RunSummary s;
+  const bool progress = !a.Has("--quiet") && ::isatty(2) != 0;
+  const dynamics::RunResult r =
+      WriteRun(file.config, std::filesystem::path(a.positional[0]).stem().string(), dir, assets,
+               progress, &s);
+  out << "crashreel simulate: " << a.positional[0] << " -> " << dir.string() << "\n";
+  out << "  HIC36 " << Num(s.hic, "%.0f") << " (" << Num(s.hic_t1 * 1000, "%.1f") << "-"
+      << Num(s.hic_t2 * 1000, "%.1f") << " ms), SI " << Num(s.si, "%.0f") << ", head 3 ms clip "
+      << Num(s.head_clip3ms_g, "%.1f") << " g, peak head " << Num(s.head_peak_g, "%.1f") << " g\n";
+  out << "  lap belt " << Num(s.lap_belt_peak_lb, "%.0f") << " lb, lumbar compression "
+      << Num(s.lumbar_compression_lb, "%.0f") << " lb, max head excursion "
+      << Num(r.head_excursion / kInch, "%.1f") << " in\n";
+  if (r.head_strike)
+    out << "  head strike (" << r.head_strike_with << ") at "
+        << Num(r.head_strike_time * 1000, "%.1f") << " ms, "
+        << Num(r.head_strike_speed / (12 * kInch), "%.1f") << " ft/s\n";
+  out << "  FAR " << (s.far_pass ? "pass" : "FAIL") << "\n" << s.far_text;
+  out << "  energy residual " << Num(r.energy_error * 100, "%.2f") << " % of peak KE\n";
+  return 0;
+}
+
+}  // namespace crashreel::cli

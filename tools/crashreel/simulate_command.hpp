@@ -1,0 +1,38 @@
+#pragma once
+/// @file
+/// `crashreel simulate CONFIG.yaml -o RUN_DIR [--quiet]`: runs the planar occupant model on a
+/// config (io/sim_config.hpp) and writes RUN_DIR/poses.csv (12 segments, sled frame, inches and
+/// degrees), sled.csv (segment `sled`, ground frame), channels.csv (10 kHz, the names
+/// `crashreel criteria` reads), summary.json and scene.yaml (the default assets by absolute
+/// path, ready for `crashreel render`). Every file is written atomically.
+
+#include <filesystem>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "sim/dynamics/simulation.hpp"
+#include "tools/crashreel/args.hpp"
+
+namespace crashreel::cli {
+
+std::vector<Flag> SimulateFlags();
+int SimulateCommand(const Arguments& a, std::ostream& out, const std::filesystem::path& assets);
+
+/// What a run directory's summary holds (also printed by `crashreel demo`).
+struct RunSummary {
+  double hic = 0, hic_t1 = 0, hic_t2 = 0;  ///< HIC36 of the head resultant, s
+  double si = 0, head_clip3ms_g = 0, chest_clip3ms_g = 0;
+  double head_peak_g = 0, chest_peak_g = 0, pelvis_peak_g = 0;
+  double lap_belt_peak_lb = 0, shoulder_belt_peak_lb = 0, lumbar_compression_lb = 0;
+  bool far_pass = true;
+  std::string far_text;  ///< one line per check
+  std::string json;
+};
+
+/// Simulates `config` into `dir` (which must exist), returning the result and its summary.
+dynamics::RunResult WriteRun(const dynamics::SimulationConfig& config, const std::string& title,
+                             const std::filesystem::path& dir, const std::filesystem::path& assets,
+                             bool progress, RunSummary* summary);
+
+}  // namespace crashreel::cli
