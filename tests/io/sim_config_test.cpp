@@ -1,0 +1,86 @@
+// Simulation config reader: the shipped configs, the values they set, and the error contract
+// (file:line, a nearest-key suggestion, impossible values refused).
+#include "io/sim_config.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sim/kinematics/error.hpp"
+
+namespace crashreel {
+namespace {
+
+using ::testing::HasSubstr;
+using namespace dynamics;
+
+TEST(SimConfig, ShippedConfigsRead) {
+  const std::filesystem::path runs = std::filesystem::path(CRASHREEL_SOURCE_DIR) / "assets/runs";
+  const SimConfigFile test2 = ReadSimConfig(runs / "far25-562-test2.yaml");
+  EXPECT_EQ(test2.pulse_name, "far25-562-test2");
+  EXPECT_NEAR(test2.config.sled.initial_speed, 44 * 12 * kInch, 1e-12);
+  EXPECT_NEAR(test2.config.sled.pulse.Peak(), 16 * kStandardGravity, 1e-9);
+  EXPECT_EQ(test2.config.restraint, Restraint::kLap);
+  EXPECT_EQ(test2.config.front, FrontKind::kNone);
+  const SimConfigFile test1 = ReadSimConfig(runs / "far23-562-test1.yaml");
+  EXPECT_NEAR(test1.config.sled.pitch, 60 * 3.14159265358979323846 / 180, 1e-12);
+  const SimConfigFile bulkhead = ReadSimConfig(runs / "bulkhead-head-strike.yaml");
+  const SimulationConfig& b = bulkhead.config;
+  EXPECT_EQ(b.front, FrontKind::kBulkhead);
+  EXPECT_NEAR(b.row_pitch, 35 * kInch, 1e-12);
+  EXPECT_NEAR(b.sled.pulse.Peak(), 16.9 * kStandardGravity, 1e-9);
+  EXPECT_NEAR(b.sled.pulse.End(), 0.160, 1e-12);
+  EXPECT_EQ(b.front_contact.law.kind, ForceLaw::Kind::kExponential);
+  EXPECT_NEAR(b.front_contact.law.A, 720 * kPoundForce, 1e-9);
+  EXPECT_NEAR(b.front_contact.law.B, 0.71 / kInch, 1e-9);
+  EXPECT_NEAR(b.front_contact.damping.viscous, 1.0 * kPoundForce / kInch, 1e-9);
+}
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    ParseSimConfig(text, "run.yaml");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SimConfig, ErrorsNameFileAndLine) {
+  struct Case {
+    const char* text;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"pulse: far25-562-test2\nduraton_ms: 100\n",
+       "run.yaml:2: unknown key 'duraton_ms' in the simulation config (did you mean "
+       "'duration_ms'?)"},
+      {"pulse: far25-562-tset2\n", "run.yaml:1"},
+      {"pulse: far25-562-test2\nrestraint: lap-shoulders\n", "did you mean 'lap-shoulder'?"},
+      {"pulse: far25-562-test2\nstep_ms: 0\n", "run.yaml:2: step_ms must be from"},
+      {"pulse: far25-562-test2\nduration_ms: -5\n", "run.yaml:2: duration_ms must be from"},
+      {"pulse: { triangle: { peak_g: 16, rise_ms: 90 } }\ninitial_speed_ft_s: 44\n",
+       "triangle needs duration_ms"},
+      {"pulse: { triangle: { peak_g: 16, rise_ms: 90, duration_ms: 50 } }\n"
+       "initial_speed_ft_s: 44\n",
+       "duration_ms must exceed rise_ms"},
+      {"pulse: { triangle: { peak_g: 16, rise_ms: 40, duration_ms: 80 } }\n",
+       "initial_speed_ft_s is required"},
+      {"pulse: far25-562-test2\ninitial_speed_ft_s: 20\n", "below the pulse's delta-v"},
+      {"pulse: far25-562-test2\nahead: { kind: wall }\n", "run.yaml:2: ahead kind must be one of"},
+      {"pulse: far25-562-test2\nahead:\n  contact: { law: exponential, k1_lb_in: 5 }\n",
+       "run.yaml:3: k1_lb_in does not apply to the exponential law"},
+      {"pulse: far25-562-test2\nahead:\n  contact: { law: exponential, A_lb: 720 }\n",
+       "needs A_lb and B_per_in"},
+      {"pulse: far25-562-test2\nahead: { contact: { restitution: 1.5 } }\n",
+       "restitution must be from 0 to 1"},
+      {"pulse: far25-562-test2\npulse: far25-562-test1\n",
+       "run.yaml:2: key 'pulse' repeats line 1"},
+      {"restraint: lap\n", "needs a pulse"},
+      {"pulse: [1, 2\n", "run.yaml:2: YAML syntax error"},
+  };
+  for (const Case& c : cases) EXPECT_THAT(ErrorOf(c.text), HasSubstr(c.message)) << c.text;
+}
+
+}  // namespace
+}  // namespace crashreel

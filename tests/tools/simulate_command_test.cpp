@@ -1,0 +1,94 @@
+// `crashreel simulate` end to end on a shipped config: the run folder's files read back with the
+// project's own readers, and its scene renders with the default assets.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "io/channels_csv.hpp"
+#include "io/png.hpp"
+#include "io/pose_csv.hpp"
+#include "tests/image_support.hpp"
+#include "tests/test_support.hpp"
+#include "tools/crashreel/cli.hpp"
+
+namespace crashreel::cli {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+Result Cli(std::vector<std::string> args) {
+  std::ostringstream out, err;
+  const int code = Run(args, out, err);
+  return {code, out.str(), err.str()};
+}
+
+std::string Slurp(const fs::path& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+TEST(CliSimulate, WritesARunThatReadsBackAndRenders) {
+  const auto dir = test::ScratchDir("cli_simulate");
+  const fs::path config = fs::path(CRASHREEL_SOURCE_DIR) / "assets/runs/far25-562-test2.yaml";
+  const Result r = Cli({"simulate", config.string(), "-o", (dir / "run").string(), "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("HIC36"));
+  EXPECT_THAT(r.out, HasSubstr("energy residual"));
+
+  const PoseTrack poses = ReadPoseCsv(dir / "run" / "poses.csv");
+  const std::vector<std::string> names = {
+      "lower_torso",     "upper_torso",     "neck",          "head",       "right_thigh",
+      "right_lower_leg", "right_upper_arm", "right_forearm", "left_thigh", "left_lower_leg",
+      "left_upper_arm",  "left_forearm"};
+  EXPECT_EQ(poses.order.size(), 12u);
+  for (const auto& n : names) EXPECT_NE(poses.Find(n), nullptr) << n;
+  EXPECT_EQ(poses.SampleCount(), 201u);  // 0..200 ms every 1 ms
+  const SegmentTrack sled = ReadSledCsv(dir / "run" / "sled.csv");
+  EXPECT_EQ(sled.times.size(), 201u);
+
+  const ChannelTable channels = ReadChannelsCsv(dir / "run" / "channels.csv");
+  EXPECT_EQ(channels.times.size(), 2001u);  // 10 kHz
+  for (const char* n : {"head_ax", "head_az", "chest_ax", "pelvis_az", "lumbar_fz", "lap_belt"})
+    EXPECT_NE(channels.Find(n), nullptr) << n;
+  // The criteria command reads the file as it is.
+  const Result criteria = Cli({"criteria", (dir / "run" / "channels.csv").string()});
+  EXPECT_EQ(criteria.code, 0) << criteria.err;
+  EXPECT_THAT(criteria.out, HasSubstr("HIC36"));
+
+  const std::string summary = Slurp(dir / "run" / "summary.json");
+  for (const char* key : {"\"hic36\"", "\"si\"", "\"head_clip3ms_g\"", "\"far\"",
+                          "\"max_head_excursion_in\"", "\"head_strike\"", "\"peaks\""})
+    EXPECT_THAT(summary, HasSubstr(key));
+
+  const fs::path still = dir / "still.png";
+  const Result s = Cli({"still", (dir / "run" / "scene.yaml").string(), "--time", "0.15", "-o",
+                        still.string(), "--size", "320x180"});
+  ASSERT_EQ(s.code, 0) << s.err;
+  const Image image = ReadPng(still);
+  EXPECT_LT(test::CountColor(image, 255, 255, 255), image.width * image.height * 9 / 10);
+}
+
+TEST(CliSimulate, ConfigErrorsNameFileAndLine) {
+  const auto dir = test::ScratchDir("cli_simulate_errors");
+  const fs::path config =
+      test::WriteFile(dir, "bad.yaml", "pulse: far25-562-test2\nrestrant: lap\n");
+  const Result r = Cli({"simulate", config.string(), "-o", (dir / "run").string()});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.err, HasSubstr("bad.yaml:2: unknown key 'restrant'"));
+  EXPECT_THAT(r.err, HasSubstr("did you mean 'restraint'?"));
+  EXPECT_FALSE(fs::exists(dir / "run" / "poses.csv"));
+  EXPECT_EQ(Cli({"simulate", config.string()}).code, 1);  // no -o
+}
+
+}  // namespace
+}  // namespace crashreel::cli
