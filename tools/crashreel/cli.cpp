@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -13,6 +14,7 @@
 
 #include "io/output_file.hpp"
 #include "io/png.hpp"
+#include "io/sim_config.hpp"
 #include "io/text.hpp"
 #include "io/video.hpp"
 #include "render/renderer.hpp"
@@ -33,8 +35,9 @@ constexpr const char* kUsage =
     "usage: crashreel <command> [options]\n"
     "\n"
     "commands:\n"
-    "  demo [-o DIR]                        render the bundled example run: DIR/movie.mp4 and\n"
-    "                                       DIR/stills/*.png (default DIR: ./crashreel-demo)\n"
+    "  demo [-o DIR]                        simulate FAR 25.562 Test 2 with a seat row ahead into\n"
+    "                                       DIR/run, render DIR/movie.mp4 and DIR/stills/*.png,\n"
+    "                                       print the summary (default DIR: ./crashreel-demo)\n"
     "  render SCENE.yaml -o OUT.mp4         H.264 movie (or -o DIR/%05d.png: image sequence)\n"
     "         [--from T0] [--to T1]         a window of the run (seconds, or e.g. 85ms)\n"
     "  still SCENE.yaml --time T -o OUT.png report still at simulation time T (or --frame N);\n"
@@ -411,30 +414,58 @@ int Info(const Arguments& a, std::ostream& out) {
   return 0;
 }
 
+// The whole pipeline on the shipped FAR 25.562 Test 2 config with a seat row 35 in ahead:
+// simulate into DIR/run, render DIR/movie.mp4, stills at the start, at the maximum head
+// excursion, at the head strike (if any) and at the end, and print the summary.
 int Demo(const Arguments& a, std::ostream& out) {
   if (!a.positional.empty()) throw UsageError("unexpected argument '" + a.positional[0] + "'");
   const std::filesystem::path dir = a.Value("--output") ? *a.Value("--output") : "crashreel-demo";
-  const auto scene_file = AssetDir() / "runs" / "provisional" / "scene.yaml";
-  const LoadedScene scene = LoadSceneFiles(scene_file);
+  const auto config_file = AssetDir() / "runs" / "far25-562-test2.yaml";
+  SimConfigFile config = ReadSimConfig(config_file);
+  config.config.front = dynamics::FrontKind::kSeatBack;
+  config.config.row_pitch = 35 * dynamics::kInch;
   std::error_code ec;
+  std::filesystem::create_directories(dir / "run", ec);
   std::filesystem::create_directories(dir / "stills", ec);
   if (ec) throw Error(dir.string(), 0, "cannot create the demo folder: " + ec.message());
-  out << "crashreel demo: " << scene_file.string() << "\n";
+  out << "crashreel demo: " << config_file.string() << " with a seat row 35 in ahead\n";
+  RunSummary summary;
+  const dynamics::RunResult run =
+      WriteRun(config.config, "FAR 25.562 Test 2, lap belt, seat row 35 in ahead", dir / "run",
+               AssetDir(), ::isatty(2) != 0, &summary);
+  out << (dir / "run").string() << ": poses.csv sled.csv channels.csv summary.json scene.yaml\n";
+
+  const LoadedScene scene = LoadSceneFiles(dir / "run" / "scene.yaml");
   for (const auto& w : scene.warnings) out << "warning: " << w << "\n";
   const RenderSetup setup = PrepareRender(scene);
   RenderMovie(scene, setup, scene.timeline(), (dir / "movie.mp4").string(), out, ::isatty(2) != 0);
   FrameRenderer renderer(setup);
   const double t0 = scene.range.start, t1 = scene.range.end;
-  for (double f : {0.0, 0.25, 0.5, 0.75, 1.0}) {
-    const double t = t0 + f * (t1 - t0);
+  // The pose sample where the head is furthest forward in the sled frame.
+  const int head =
+      static_cast<int>(std::find(run.segment_names.begin(), run.segment_names.end(), "head") -
+                       run.segment_names.begin());
+  double t_excursion = t0, best = -1e9;
+  for (std::size_t k = 0; k < run.pose_times.size(); ++k)
+    if (run.pose_position[k][head].x() > best) {
+      best = run.pose_position[k][head].x();
+      t_excursion = run.pose_times[k];
+    }
+  std::vector<std::pair<std::string, double>> stills = {{"start", t0},
+                                                        {"max-head-excursion", t_excursion}};
+  if (run.head_strike) stills.push_back({"head-strike", run.head_strike_time});
+  stills.push_back({"end", t1});
+  for (const auto& [name, time] : stills) {
+    const double t = std::clamp(time, t0, t1);
     Image image;
     const auto frame = static_cast<std::int64_t>(
         std::llround((t - t0) * scene.timeline().frames_per_second_of_sim));
     renderer.Draw(t, frame, &image);
-    const auto path = dir / "stills" / ("t" + FormatTime(t) + "s.png");
+    const auto path = dir / "stills" / (name + "-t" + FormatTime(t) + "s.png");
     WritePng(path, image);
     out << path.string() << "  t = " << FormatTime(t) << " s\n";
   }
+  out << "summary (" << (dir / "run" / "summary.json").string() << "):\n" << summary.json;
   return 0;
 }
 
