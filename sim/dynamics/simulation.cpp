@@ -140,6 +140,8 @@ Environment BuildEnvironment(const SimulationConfig& config,
       const std::string s = side;
       pair(front, s + "thigh", "thigh");
       pair(front, s + "lower_leg", "shank");
+      // A swinging foot must not pass through a bulkhead (it passes under a seat ahead).
+      if (config.front == FrontKind::kBulkhead) pair(front, s + "lower_leg", "foot");
       pair(front, s + "upper_arm", "upper_arm");
       pair(front, s + "forearm", "forearm");
     }
