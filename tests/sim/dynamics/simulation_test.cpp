@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 namespace crashreel::dynamics {
 namespace {
@@ -39,6 +40,64 @@ TEST(Simulation, Far25Test2Runs) {
       r.head_strike, r.head_strike_with.c_str(), r.head_strike_time,
       r.head_strike_speed / (12 * kInch), r.energy_error);
   EXPECT_GT(Peak(r, "lap_belt_lb"), 500);
+}
+
+// The kinematics a lap-belted occupant must show under 16 g (the numbers of issue 6's review):
+// the pelvis held by the belt rotates tens of degrees, not a hundred; the thighs stay on the
+// pan; the upper body jack-knifes forward over the belt and the head travels forward and down.
+struct Motion {
+  double pelvis_rotation_deg = 0, min_thigh_pitch_deg = 1e9, min_chest_pitch_deg = 1e9;
+  double head_forward_in = 0, head_drop_in = 0;
+};
+Motion MotionOf(const RunResult& r) {
+  constexpr double kDeg = 180 / 3.14159265358979323846;
+  auto index = [&](const std::string& n) {
+    for (std::size_t i = 0; i < r.segment_names.size(); ++i)
+      if (r.segment_names[i] == n) return i;
+    ADD_FAILURE() << n;
+    return std::size_t{0};
+  };
+  const std::size_t pelvis = index("lower_torso"), chest = index("upper_torso"),
+                    head = index("head"), thigh = index("right_thigh");
+  Motion m;
+  for (std::size_t k = 0; k < r.pose_times.size(); ++k) {
+    m.pelvis_rotation_deg = std::max(
+        m.pelvis_rotation_deg, std::abs(r.pose_pitch[k][pelvis] - r.pose_pitch[0][pelvis]) * kDeg);
+    m.min_thigh_pitch_deg = std::min(m.min_thigh_pitch_deg, r.pose_pitch[k][thigh] * kDeg);
+    m.min_chest_pitch_deg = std::min(m.min_chest_pitch_deg, r.pose_pitch[k][chest] * kDeg);
+    const Eigen::Vector2d d = r.pose_position[k][head] - r.pose_position[0][head];
+    m.head_forward_in = std::max(m.head_forward_in, d.x() / kInch);
+    m.head_drop_in = std::max(m.head_drop_in, d.y() / kInch);  // z down
+  }
+  std::printf(
+      "pelvis rotation %.1f deg, thigh pitch >= %.1f deg, chest pitch down to %.1f deg, head "
+      "%.1f in forward, %.1f in down\n",
+      m.pelvis_rotation_deg, m.min_thigh_pitch_deg, m.min_chest_pitch_deg, m.head_forward_in,
+      m.head_drop_in);
+  return m;
+}
+
+TEST(Simulation, LapBeltedOccupantJackKnifesWithoutRollingThePelvis) {
+  SimulationConfig c = Far25Test2();
+  c.front = FrontKind::kNone;
+  const RunResult r = Simulate(c);
+  const Motion m = MotionOf(r);
+  EXPECT_LT(m.pelvis_rotation_deg, 70);
+  EXPECT_GT(m.min_thigh_pitch_deg, 80);
+  EXPECT_LT(m.min_chest_pitch_deg, -60);
+  EXPECT_GT(m.head_forward_in, 15);
+  EXPECT_GT(m.head_drop_in, 10);
+  EXPECT_LT(r.energy_error, 0.01);
+}
+
+TEST(Simulation, HeadStrikeOnTheSeatAheadIsStable) {
+  const RunResult r = Simulate(Far25Test2());  // seat row 35 in ahead by default
+  const Motion m = MotionOf(r);
+  EXPECT_TRUE(r.head_strike);
+  EXPECT_EQ(r.head_strike_with, "seat_ahead");
+  EXPECT_LT(m.pelvis_rotation_deg, 45);
+  EXPECT_LT(Peak(r, "head_ar_g"), 300);
+  EXPECT_LT(r.energy_error, 0.01);
 }
 
 }  // namespace
