@@ -270,7 +270,10 @@ void OccupantModel::Evaluate(double t, const VectorQ& q, const VectorQ& qd, Eval
       const double norm = std::sqrt(el.a * el.a * d.x() * d.x() + el.c * el.c * d.y() * d.y());
       const Vector2d point = centre + r_el * (scaled / norm);
       const double depth = (sf.origin - point).dot(sf.normal);
-      const double along = (point - sf.origin).dot(sf.tangent);
+      // The extent is tested at the ellipse centre, a point fixed to the segment, so that the
+      // edge fade w(s) E(δ) is a potential whose tangential force acts at that centre (the
+      // deepest point slides over the ellipse as it turns: its s has no such gradient).
+      const double along = (centre - sf.origin).dot(sf.tangent);
       double slope = 0;
       const double w = depth > 0 ? EdgeWeight(sf, along, &slope) : 0;
       if (w <= 0) continue;
@@ -288,9 +291,14 @@ void OccupantModel::Evaluate(double t, const VectorQ& q, const VectorQ& qd, Eval
       if (options_.dissipation && sf.friction > 0)
         ft = -sf.friction * fn * slip /
              std::sqrt(slip * slip + options_.slip_speed * options_.slip_speed);
-      const Vector2d force = sled.r * (fn * sf.normal + (ft + f_edge) * sf.tangent);
+      const Vector2d force = sled.r * (fn * sf.normal + ft * sf.tangent);
       rhs.noalias() += jp.transpose() * force;
       out->external_force[i] += force;
+      if (f_edge != 0) {
+        const Vector2d edge = sled.r * (f_edge * sf.tangent);
+        rhs.noalias() += k.PointJacobian(path_[i], sled.p + sled.r * centre).transpose() * edge;
+        out->external_force[i] += edge;
+      }
       out->power_dissipative += -(fn - elastic) * rate + ft * slip;
       out->contact_force[c] = fn;
       out->contact_deflection[c] = depth;
@@ -396,7 +404,7 @@ double OccupantModel::PotentialEnergy(const VectorQ& q) const {
     const Vector2d point =
         centre + r_el * (Vector2d(el.a * el.a * d.x(), el.c * el.c * d.y()) / norm);
     const double depth = (sf.origin - point).dot(sf.normal);
-    const double along = (point - sf.origin).dot(sf.tangent);
+    const double along = (centre - sf.origin).dot(sf.tangent);
     double slope = 0;
     if (depth > 0) e += EdgeWeight(sf, along, &slope) * sf.law.Energy(depth);
   }
