@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include "io/channels_csv.hpp"
 #include "io/text.hpp"
 #include "sim/kinematics/error.hpp"
 
@@ -135,6 +136,27 @@ CushionConfig ReadContact(const ConfigReader& r, const YAML::Node& node, Cushion
   return c;
 }
 
+// A measured or designed pulse: a channel CSV (io/channels_csv.hpp) beside the config with a
+// time column and one acceleration channel, deceleration positive (e.g. time_ms,decel_g).
+Pulse TablePulse(const ConfigReader& r, const YAML::Node& node, const std::string& config) {
+  if (!node.IsScalar()) r.Fail(node, "pulse table must be a CSV file name");
+  std::filesystem::path file = node.Scalar();
+  if (file.is_relative()) file = std::filesystem::path(config).parent_path() / file;
+  const ChannelTable table = ReadChannelsCsv(file);
+  std::vector<const crashreel::Channel*> accelerations;
+  for (const auto& ch : table.channels)
+    if (ch.kind == ChannelKind::kAcceleration) accelerations.push_back(&ch);
+  if (accelerations.size() != 1)
+    r.Fail(node, file.string() +
+                     " must hold one acceleration channel (deceleration positive, "
+                     "e.g. decel_g), found " +
+                     std::to_string(accelerations.size()));
+  if (table.times.front() < 0) r.Fail(node, file.string() + " starts before t = 0");
+  std::vector<double> decel = accelerations[0]->values;
+  for (double& a : decel) a *= kStandardGravity;
+  return Pulse(table.times, decel);
+}
+
 }  // namespace
 
 SimConfigFile ParseSimConfig(const std::string& text, const std::string& name) {
@@ -168,10 +190,14 @@ SimConfigFile ParseSimConfig(const std::string& text, const std::string& name) {
             out.pulse_name = v.Scalar();
             return;
           }
-          r.ForEach(v, "pulse", {"triangle", "trapezoid"},
+          r.ForEach(v, "pulse", {"triangle", "trapezoid", "table"},
                     [&](const std::string& kind, const YAML::Node& p) {
                       if (!out.pulse_name.empty()) r.Fail(p, "give one pulse shape");
                       out.pulse_name = kind;
+                      if (kind == "table") {
+                        c.sled.pulse = TablePulse(r, p, name);
+                        return;
+                      }
                       std::map<std::string, double> x;
                       const auto keys =
                           kind == "triangle"

@@ -6,6 +6,7 @@
 ///   pulse: far25-562-test2        # a row of the FAR table, or
 ///   # pulse: { triangle: { peak_g: 16, rise_ms: 90, duration_ms: 171 } }
 ///   # pulse: { trapezoid: { peak_g: 16, rise_ms: 40, plateau_ms: 60, fall_ms: 40 } }
+///   # pulse: { table: pulse.csv }  # time_s|time_ms and one acceleration column, e.g. decel_g
 ///   initial_speed_ft_s: 44        # default: the named row's delta-v (required otherwise)
 ///   pitch_deg: 0                  # sled pitch, nose up; default: the named row's
 ///   duration_ms: 200              # also step_ms (0.1), output_ms (1), settle_ms (300)

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "sim/kinematics/error.hpp"
 
@@ -35,6 +36,29 @@ TEST(SimConfig, ShippedConfigsRead) {
   EXPECT_NEAR(b.front_contact.law.A, 720 * kPoundForce, 1e-9);
   EXPECT_NEAR(b.front_contact.law.B, 0.71 / kInch, 1e-9);
   EXPECT_NEAR(b.front_contact.damping.viscous, 1.0 * kPoundForce / kInch, 1e-9);
+}
+
+TEST(SimConfig, TablePulseFromAChannelFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "crashreel_sim_config_table";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream f(dir / "pulse.csv");
+    f << "time_ms,decel_g\n0,0\n50,10\n100,0\n";
+    std::ofstream g(dir / "run.yaml");
+    g << "pulse: { table: pulse.csv }\ninitial_speed_ft_s: 30\n";
+    std::ofstream b(dir / "bad.yaml");
+    b << "pulse:\n  table: missing.csv\ninitial_speed_ft_s: 30\n";
+  }
+  const SimConfigFile c = ReadSimConfig(dir / "run.yaml");
+  EXPECT_EQ(c.pulse_name, "table");
+  EXPECT_NEAR(c.config.sled.pulse.Peak(), 10 * kStandardGravity, 1e-9);
+  EXPECT_NEAR(c.config.sled.pulse.DeltaV(), 0.5 * 0.1 * 10 * kStandardGravity, 1e-9);
+  try {
+    ReadSimConfig(dir / "bad.yaml");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("missing.csv"));
+  }
 }
 
 std::string ErrorOf(const std::string& text) {
