@@ -65,7 +65,7 @@ struct ViewSpec {
 /// One key of a scripted camera: any subset of the camera's settings at a simulation time;
 /// what a key leaves out it inherits from the key before (the first from the camera itself).
 struct CameraKeySpec {
-  double t = 0;              ///< seconds, or a fraction of the run when `t_is_fraction`
+  double t = 0;                ///< seconds, or a fraction of the run when `t_is_fraction`
   bool t_is_fraction = false;  ///< written as a percentage ("50%"): scripts for any run
   std::optional<std::string> preset;
   std::optional<double> zoom, azimuth_deg, elevation_deg;

@@ -366,7 +366,8 @@ SeatedPosture SolveSeatedPosture(const std::vector<Segment>& occupant) {
             absolute[leg] = a;
             return Lowest(points({leg.c_str()}));
           },
-          -foot_clearance, 0, 60);  // the forward-swing solution (the lowest point is not monotonic)
+          -foot_clearance, 0,
+          60);  // the forward-swing solution (the lowest point is not monotonic)
     }
   }
   (void)kPanCompression;

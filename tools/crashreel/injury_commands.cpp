@@ -610,7 +610,8 @@ int PaddingCommand(const Arguments& a, std::ostream& out) {
     header.insert(header.end(), impact_header.begin(), impact_header.end());
     for (double v : speeds) {
       const double allowed = AllowableStiffness(mass, v, limit, window);
-      std::vector<std::string> row = {Num(v / speed_unit, "%.2f"), Num(allowed / stiffness_unit, "%.4g")};
+      std::vector<std::string> row = {Num(v / speed_unit, "%.2f"),
+                                      Num(allowed / stiffness_unit, "%.4g")};
       impact_cells(PaddingResponse(mass, allowed, v, window), &row);
       rows.push_back(std::move(row));
     }
