@@ -97,18 +97,9 @@ ChannelTable ParseChannelsCsv(std::string_view text, const std::string& file) {
   table.file = file;
   std::vector<Column> columns;
   int time_index = -1;
-  int line_number = 0, last_row_line = 0;
-  std::size_t pos = 0;
+  int last_row_line = 0;
   bool have_header = false;
-  while (pos < text.size()) {
-    auto end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    const std::string_view line = Trim(text.substr(pos, end - pos));
-    pos = end + 1;
-    ++line_number;
-    if (line.empty() || line.front() == '#') continue;
-
-    const auto fields = Split(line, ',');
+  ForEachCsvRow(text, [&](int line_number, const std::vector<std::string_view>& fields) {
     if (!have_header) {
       for (const auto field : fields) {
         Column column = ParseColumnName(field, file);
@@ -132,7 +123,7 @@ ChannelTable ParseChannelsCsv(std::string_view text, const std::string& file) {
                     "no channel columns besides " + table.time_column + " (expected e.g. " +
                         std::string(kExample) + ")");
       have_header = true;
-      continue;
+      return;
     }
 
     if (fields.size() != columns.size())
@@ -163,7 +154,7 @@ ChannelTable ParseChannelsCsv(std::string_view text, const std::string& file) {
                       std::to_string(last_row_line));
     table.times.push_back(time);
     last_row_line = line_number;
-  }
+  });
   if (!have_header)
     throw Error(file, 0,
                 "empty file (expected a header line such as " + std::string(kExample) + ")");

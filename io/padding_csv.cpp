@@ -21,17 +21,8 @@ std::vector<PaddingRow> ParsePaddingCsv(std::string_view text, const std::string
   int name_col = -1, stiffness_col = -1, thickness_col = -1;
   double stiffness_scale = 0, thickness_scale = 0;
   std::vector<std::string> header;
-  int line_number = 0;
-  std::size_t pos = 0;
   bool have_header = false;
-  while (pos < text.size()) {
-    auto end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    const std::string_view line = Trim(text.substr(pos, end - pos));
-    pos = end + 1;
-    ++line_number;
-    if (line.empty() || line.front() == '#') continue;
-    const auto fields = Split(line, ',');
+  ForEachCsvRow(text, [&](int line_number, const std::vector<std::string_view>& fields) {
     if (!have_header) {
       for (const auto raw : fields) {
         const std::string column(Trim(raw));
@@ -73,7 +64,7 @@ std::vector<PaddingRow> ParsePaddingCsv(std::string_view text, const std::string
       if (stiffness_col < 0) throw Error(file, line_number, "missing column stiffness_<unit>");
       if (thickness_col < 0) throw Error(file, line_number, "missing column thickness_<unit>");
       have_header = true;
-      continue;
+      return;
     }
     if (fields.size() != header.size())
       throw Error(file, line_number,
@@ -95,7 +86,7 @@ std::vector<PaddingRow> ParsePaddingCsv(std::string_view text, const std::string
     row.stiffness = positive(stiffness_col, stiffness_scale);
     row.thickness = positive(thickness_col, thickness_scale);
     rows.push_back(std::move(row));
-  }
+  });
   if (!have_header)
     throw Error(file, 0,
                 "empty file (expected a header such as name,stiffness_lb/in,thickness_in)");

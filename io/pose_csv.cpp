@@ -66,18 +66,8 @@ PoseTrack ParsePoseCsv(std::string_view text, const std::string& file) {
   column_of.fill(-1);
   std::map<std::string, int> last_line;  // of each segment, for the ordering message
 
-  int line_number = 0;
-  std::size_t pos = 0;
   bool have_header = false;
-  while (pos < text.size()) {
-    auto end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    const std::string_view line = Trim(text.substr(pos, end - pos));
-    pos = end + 1;
-    ++line_number;
-    if (line.empty() || line.front() == '#') continue;
-
-    const auto fields = Split(line, ',');
+  ForEachCsvRow(text, [&](int line_number, const std::vector<std::string_view>& fields) {
     if (!have_header) {
       for (const auto field : fields) {
         Column column = ParseColumnName(field, file);
@@ -99,7 +89,7 @@ PoseTrack ParsePoseCsv(std::string_view text, const std::string& file) {
                         " (expected " + std::string(kExpectedColumns) + ")");
       }
       have_header = true;
-      continue;
+      return;
     }
 
     if (fields.size() != columns.size())
@@ -140,7 +130,7 @@ PoseTrack ParsePoseCsv(std::string_view text, const std::string& file) {
     seg.times.push_back(value[kTime]);
     seg.poses.push_back(Pose::FromBryant({value[kX], value[kY], value[kZ]},
                                          {value[kPhi1], value[kPhi2], value[kPhi3]}));
-  }
+  });
   if (!have_header)
     throw Error(file, 0,
                 "empty file (expected a header line such as "

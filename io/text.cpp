@@ -32,6 +32,21 @@ std::vector<std::string_view> Split(std::string_view s, char separator) {
   }
 }
 
+void ForEachCsvRow(std::string_view text,
+                   const std::function<void(int, const std::vector<std::string_view>&)>& row) {
+  int line_number = 0;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    auto end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    const std::string_view line = Trim(text.substr(pos, end - pos));
+    pos = end + 1;
+    ++line_number;
+    if (line.empty() || line.front() == '#') continue;
+    row(line_number, Split(line, ','));
+  }
+}
+
 std::optional<double> ParseDouble(std::string_view s) {
   s = Trim(s);
   if (s.empty()) return std::nullopt;

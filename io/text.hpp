@@ -3,6 +3,7 @@
 /// Small text helpers shared by the readers: splitting, trimming, strict number parsing, and
 /// "did you mean" suggestions.
 
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -16,6 +17,10 @@ std::vector<std::string_view> Split(std::string_view s, char separator);
 /// Strict decimal parse of the whole field (surrounding blanks allowed); nullopt for text, an
 /// empty field, or trailing characters. NaN and infinities parse (callers decide).
 std::optional<double> ParseDouble(std::string_view s);
+/// Calls `row(line_number, fields)` for every line of a CSV text that is not blank or a `#`
+/// comment (1-based line numbers; lines trimmed, CR-LF accepted, fields split at commas).
+void ForEachCsvRow(std::string_view text,
+                   const std::function<void(int, const std::vector<std::string_view>&)>& row);
 /// Reads a whole file; throws crashreel::Error "file: cannot open: reason".
 std::string ReadTextFile(const std::string& path);
 /// "what must be one of a, b, c, got 'x' (did you mean 'b'?)", the suggestion only when close.
