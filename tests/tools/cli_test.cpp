@@ -12,6 +12,7 @@
 #include "io/video.hpp"
 #include "tests/image_support.hpp"
 #include "tests/test_support.hpp"
+#include "tests/tools/cli_runner.hpp"
 
 namespace crashreel::cli {
 namespace {
@@ -19,16 +20,8 @@ namespace {
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-Result Cli(std::vector<std::string> args) {
-  std::ostringstream out, err;
-  const int code = Run(args, out, err);
-  return {code, out.str(), err.str()};
-}
+using test::Cli;
+using test::Result;
 
 // A one-segment run: the house solid (tests/data/geometry) turning and travelling over
 // 0..1 s, sampled every 0.1 s, on a sled that moves 1 m forward; a floor object on the sled.

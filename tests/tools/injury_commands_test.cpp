@@ -8,6 +8,7 @@
 
 #include "sim/kinematics/units.hpp"
 #include "tests/test_support.hpp"
+#include "tests/tools/cli_runner.hpp"
 #include "tools/crashreel/cli.hpp"
 
 namespace crashreel::cli {
@@ -17,16 +18,8 @@ using ::testing::EndsWith;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-Result Cli(std::vector<std::string> args) {
-  std::ostringstream out, err;
-  const int code = Run(args, out, err);
-  return {code, out.str(), err.str()};
-}
+using test::Cli;
+using test::Result;
 
 class InjuryCli : public ::testing::Test {
  protected:

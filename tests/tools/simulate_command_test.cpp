@@ -11,6 +11,7 @@
 #include "io/pose_csv.hpp"
 #include "tests/image_support.hpp"
 #include "tests/test_support.hpp"
+#include "tests/tools/cli_runner.hpp"
 #include "tools/crashreel/cli.hpp"
 
 namespace crashreel::cli {
@@ -19,16 +20,8 @@ namespace {
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-Result Cli(std::vector<std::string> args) {
-  std::ostringstream out, err;
-  const int code = Run(args, out, err);
-  return {code, out.str(), err.str()};
-}
+using test::Cli;
+using test::Result;
 
 std::string Slurp(const fs::path& path) {
   std::ifstream f(path);
