@@ -9,23 +9,13 @@
 
 #include "sim/kinematics/error.hpp"
 #include "sim/kinematics/units.hpp"
+#include "tests/sim/injury/signals.hpp"
 
 namespace crashreel::injury {
 namespace {
 
-struct Sampled {
-  std::vector<double> t, a;
-};
-
-Sampled Sample(double t0, double t1, double dt, const std::function<double(double)>& f) {
-  Sampled s;
-  const auto n = static_cast<int>(std::llround((t1 - t0) / dt));
-  for (int k = 0; k <= n; ++k) {
-    s.t.push_back(t0 + k * dt);
-    s.a.push_back(f(s.t.back()));
-  }
-  return s;
-}
+using test::Sample;
+using test::Sampled;
 
 TEST(SeverityIndex, HalfSine) {
   // SI = A^2.5 T Gamma(1.75) / (sqrt(pi) Gamma(2.25)) = 0.457656 A^2.5 T.

@@ -12,31 +12,14 @@
 #include "sim/injury/padding.hpp"
 #include "sim/kinematics/error.hpp"
 #include "sim/kinematics/units.hpp"
+#include "tests/sim/injury/signals.hpp"
 
 namespace crashreel::injury {
 namespace {
 
-HicOptions W(double window, std::optional<double> from = {}, std::optional<double> to = {}) {
-  HicOptions o;
-  o.window = window;
-  o.from = from;
-  o.to = to;
-  return o;
-}
-
-struct Sampled {
-  std::vector<double> t, a;
-};
-
-Sampled Sample(double t0, double t1, double dt, const std::function<double(double)>& f) {
-  Sampled s;
-  const auto n = static_cast<int>(std::llround((t1 - t0) / dt));
-  for (int k = 0; k <= n; ++k) {
-    s.t.push_back(t0 + k * dt);
-    s.a.push_back(f(s.t.back()));
-  }
-  return s;
-}
+using test::Sample;
+using test::Sampled;
+using test::W;
 
 // The exhaustive O(N^2) search, written independently of the library: every pair of samples,
 // integral by the trapezoid rule from scratch.

@@ -9,17 +9,12 @@
 #include "sim/injury/far.hpp"
 #include "sim/injury/hic.hpp"
 #include "sim/kinematics/units.hpp"
+#include "tests/sim/injury/signals.hpp"
 
 namespace crashreel::injury {
 namespace {
 
-HicOptions W(double window, std::optional<double> from = {}, std::optional<double> to = {}) {
-  HicOptions o;
-  o.window = window;
-  o.from = from;
-  o.to = to;
-  return o;
-}
+using test::W;
 
 constexpr double kMass = 4.5;         // kg, a head
 constexpr double kStiffness = 2.0e5;  // N/m
