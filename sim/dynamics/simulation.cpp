@@ -60,6 +60,7 @@ Posture DefaultSeatedPosture() {
 }
 
 SimulationConfig::SimulationConfig() {
+  occupant = Gebod50thMale();
   pan = Cushion(160, 200, 0.4, 0.2, 0.4);
   back = Cushion(60, 100, 0.4, 0.2, 0.3);
   floor = Cushion(500, 500, 0.4, 0.5, 0.6);
@@ -289,7 +290,7 @@ void StepRk4(const OccupantModel& model, double h, IntegratorState* s) {
 }
 
 PreparedRun Prepare(const SimulationConfig& config) {
-  std::vector<SegmentData> segments = Gebod50thMale();
+  std::vector<SegmentData> segments = config.occupant;
   const VectorQ q0 = PostureCoordinates(config.posture, segments);
   Environment env = BuildEnvironment(config, segments);
   // Settle at 1 g on the still sled, in the sled frame.

@@ -46,6 +46,9 @@ struct SimulationConfig {
   ModelOptions::Frame frame = ModelOptions::Frame::kSledFrame;
   double gravity = kStandardGravity;
   Posture posture = DefaultSeatedPosture();
+  /// The occupant's segments (mass, inertia, joints, joint resistance, contact ellipses);
+  /// default Gebod50thMale(). The names and tree must stay those of the 12 segments.
+  std::vector<SegmentData> occupant;
 
   CushionConfig pan, back, floor;
   Restraint restraint = Restraint::kLap;
