@@ -1,6 +1,9 @@
 #include "tests/test_support.hpp"
 
+#include <gtest/gtest.h>
+
 #include <fstream>
+#include <string>
 
 namespace crashreel::test {
 
@@ -9,7 +12,15 @@ std::filesystem::path SourcePath(std::string_view relative) {
 }
 
 std::filesystem::path ScratchDir(std::string_view name) {
-  const auto dir = std::filesystem::path(CRASHREEL_TEST_OUTPUT_DIR) / "scratch" / name;
+  // One folder per test as well as per name: ctest runs the cases of a parameterised test as
+  // parallel processes, and a shared folder let one case delete another's files.
+  std::string test = "none";
+  if (const auto* info = ::testing::UnitTest::GetInstance()->current_test_info()) {
+    test = std::string(info->test_suite_name()) + "." + info->name();
+    for (char& c : test)
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.') c = '_';
+  }
+  const auto dir = std::filesystem::path(CRASHREEL_TEST_OUTPUT_DIR) / "scratch" / test / name;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

@@ -140,6 +140,11 @@ double OccupantModel::TotalMass() const {
 
 void OccupantModel::SetNeutral(const VectorQ& q) { neutral_ = q; }
 
+void OccupantModel::SetHold(const VectorQ& tau) {
+  hold_ = tau;
+  hold_.head<3>().setZero();
+}
+
 OccupantModel::Frame2 OccupantModel::SledFrame(double t) const {
   Frame2 f;
   const SledMotion& sled = options_.sled;
@@ -199,7 +204,8 @@ double OccupantModel::JointTorque(int i, double angle, double rate, double* cons
     limit = -j.limit_quadratic * (angle - j.limit_high) * (angle - j.limit_high);
   if (angle < j.limit_low)
     limit = j.limit_quadratic * (j.limit_low - angle) * (j.limit_low - angle);
-  *conservative = spring + stop + limit;
+  const double hold = hold_[Coordinate(i)];
+  *conservative = hold + spring + stop + limit;
   if (!options_.dissipation) return *conservative;
   // Unloading: the excess shrinks (rate towards neutral).
   const double opening = x > 0 ? rate : -rate;
@@ -207,7 +213,7 @@ double OccupantModel::JointTorque(int i, double angle, double rate, double* cons
   // Beyond a limit, unloading is a rate back into the range (the limit torque's sign).
   const double limit_opening = limit < 0 ? rate : -rate;
   limit *= 1 - j.dissipation * UnloadingBlend(limit_opening, 0.05);
-  return spring + stop + limit - j.viscous * rate;
+  return hold + spring + stop + limit - j.viscous * rate;
 }
 
 void OccupantModel::Evaluate(double t, const VectorQ& q, const VectorQ& qd, Evaluation* out) const {
@@ -350,6 +356,12 @@ void OccupantModel::Evaluate(double t, const VectorQ& q, const VectorQ& qd, Eval
     }
   }
 
+  if (options_.relaxation > 0) {
+    const VectorQ drag = -options_.relaxation * (m * qd);
+    rhs += drag;
+    out->power_dissipative += drag.dot(qd);
+  }
+  out->generalised_force = rhs;
   out->qdd = m.ldlt().solve(rhs);
   out->acceleration.resize(n);
   for (int i = 0; i < n; ++i) out->acceleration[i] = jac[i] * out->qdd + k.bias[i];
@@ -382,11 +394,12 @@ double OccupantModel::PotentialEnergy(const VectorQ& q) const {
     e -= segments_[i].mass * sled.gravity.dot(k.pos[i]);
   for (std::size_t i = 1; i < segments_.size(); ++i) {
     const JointResistance& j = segments_[i].joint;
-    const double x = q[Coordinate(static_cast<int>(i))] - neutral_[Coordinate(static_cast<int>(i))];
-    e += 0.5 * j.linear * x * x;
+    const int c = Coordinate(static_cast<int>(i));
+    const double x = q[c] - neutral_[c];
+    e += 0.5 * j.linear * x * x - hold_[c] * q[c];
     const double excess = std::abs(x) - j.stop;
     if (excess > 0) e += j.quadratic * excess * excess * excess / 3;
-    const double angle = q[Coordinate(static_cast<int>(i))];
+    const double angle = q[c];
     const double beyond = std::max(angle - j.limit_high, j.limit_low - angle);
     if (beyond > 0) e += j.limit_quadratic * beyond * beyond * beyond / 3;
   }

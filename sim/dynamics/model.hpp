@@ -108,12 +108,19 @@ struct ModelOptions {
   bool contacts = true;               ///< surfaces, sphere contacts and belts
   bool dissipation = true;            ///< hysteresis, viscous damping, friction
   double slip_speed = 0.01;           ///< friction regularisation, m/s
-  double unloading_speed = 0.002;     ///< hysteresis blends in over this unloading rate, m/s
+  /// Hysteresis blends in over this unloading rate, m/s. 5 cm/s: impacts are metres per
+  /// second, and a sharper switch (2 mm/s was tried) costs RK4 its order at every rebound:
+  /// halving the step then moved the HIC of a head-knee impact by 2-6 %, now 0.2 %.
+  double unloading_speed = 0.05;
+  /// Mass-proportional damping −α M q̇ (1/s), for settling to rest (dynamic relaxation): every
+  /// mode decays at α/2 whatever its frequency. 0 in a run.
+  double relaxation = 0;
 };
 
 /// What one evaluation of the equations of motion gives besides q̈.
 struct Evaluation {
   VectorQ qdd = VectorQ::Zero();
+  VectorQ generalised_force = VectorQ::Zero();  ///< Q − h: M q̈ equals it
   double power_dissipative = 0;  ///< non-conservative power of the internal/contact forces, W
   double power_external = 0;     ///< power of the pseudo-force (sled-frame formulation), W
   std::vector<Eigen::Vector2d> position, velocity, acceleration;  ///< segment centres
@@ -138,6 +145,12 @@ class OccupantModel {
 
   /// The joints' neutral (zero-torque) relative angles, rad; the seated posture by default.
   void SetNeutral(const VectorQ& q);
+  /// Constant joint torques (N·m, on the joint coordinates; the root's entries are ignored):
+  /// the tone that holds the seated posture against gravity, as an ATD's joints are set to
+  /// just hold a limb at 1 g. Conservative, with potential −τ·q.
+  void SetHold(const VectorQ& tau);
+  const VectorQ& hold() const { return hold_; }
+  const VectorQ& neutral() const { return neutral_; }
   /// Rest lengths of the belts so that they are just taut (plus `slack`, m) in posture q.
   void FitBelts(const VectorQ& q, double slack);
 
@@ -182,6 +195,7 @@ class OccupantModel {
   std::vector<double> lateral_;
   std::vector<bool> above_lumbar_;
   VectorQ neutral_ = VectorQ::Zero();
+  VectorQ hold_ = VectorQ::Zero();
   double stop_time_ = 0;
 };
 

@@ -108,7 +108,7 @@ std::vector<SegmentData> Gebod50thMale() {
     seg.inertia = Principal(4.3586, 3.2111, 2.7229, 14.4);
     // The pelvis and waist joints in series (both 10 in·lb/deg² beyond 20 deg): the lumbar
     // joint's stop is their sum and its quadratic coefficient a quarter.
-    seg.joint = Limited(Joint(10, 2.5, 40), -60, 25, 20000);
+    seg.joint = Limited(Joint(10, 10, 20), -60, 25, 20000);
     seg.ellipses = {Ellipse("thorax", In(0, 0, -0.136), 4.826, 7.122, 14.4)};
     s.push_back(seg);
   }

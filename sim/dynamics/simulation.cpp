@@ -298,16 +298,53 @@ PreparedRun Prepare(const SimulationConfig& config) {
   still.frame = ModelOptions::Frame::kSledFrame;
   still.sled = SledMotion{};
   still.sled.pitch = config.sled.pitch;
+  // Settling is relaxation to a static state: mass-proportional damping (modes decay at 20/s,
+  // e^-6 over 300 ms) that the run itself does not have, so the run starts at rest.
+  still.relaxation = 40;
   OccupantModel settle(segments, env, still);
   settle.SetNeutral(q0);
   settle.FitBelts(q0, config.belt_slack);
-  IntegratorState s;
-  s.q = q0;
   const int settle_steps = static_cast<int>(std::llround(config.settle / config.step));
-  for (int i = 0; i < settle_steps; ++i) StepRk4(settle, config.step, &s);
+  IntegratorState s;
+  auto run_settle = [&](const VectorQ& start) {
+    s = IntegratorState{};
+    s.q = start;
+    for (int i = 0; i < settle_steps; ++i) StepRk4(settle, config.step, &s);
+  };
+  // Settling to rest in the posture asked for. The joints' tone alone lets the head droop and
+  // the arms swing (the deck's springs are centred on the posture, so gravity moves it), so
+  // the free joints get the constant torque that holds them at 1 g, as an ATD's joints are set
+  // to just hold a limb: from the generalised forces at rest in the target posture (M q̈ = Q,
+  // so Q = 0 on a joint's coordinate means it stays). The target is the requested posture on
+  // the support the occupant settled onto: the lower torso where it came to rest on the
+  // cushions, the upper torso at its requested pitch (the lumbar joint takes up the pelvis's
+  // roll), neck, head and arms at their requested angles, hips and knees where the pan and
+  // the floor put the legs. Two passes: the holds move the root a little.
+  std::vector<int> held;
+  for (const char* name : {"upper_torso", "neck", "head", "right_upper_arm", "right_forearm",
+                           "left_upper_arm", "left_forearm"})
+    if (const int i = settle.SegmentIndex(name); i >= 0)
+      held.push_back(OccupantModel::Coordinate(i));
+  const int lumbar = OccupantModel::Coordinate(settle.SegmentIndex("upper_torso"));
+  VectorQ target = q0, hold = VectorQ::Zero();
+  if (settle_steps > 0) {
+    for (int pass = 0; pass < 2; ++pass) {
+      run_settle(target);
+      target = s.q;
+      for (int c : held) target[c] = q0[c];
+      target[lumbar] = q0[2] + q0[lumbar] - s.q[2];
+      settle.SetNeutral(target);
+      Evaluation e;
+      settle.Evaluate(0, target, VectorQ::Zero(), &e);
+      for (int c : held) hold[c] -= e.generalised_force[c];
+      settle.SetHold(hold);
+    }
+  }
+  run_settle(target);
 
   PreparedRun run{OccupantModel(segments, settle.environment(), Options(config)), s.q, s.qd};
-  run.model.SetNeutral(q0);
+  run.model.SetNeutral(target);
+  run.model.SetHold(hold);
   if (config.frame == ModelOptions::Frame::kGroundFrame) {
     const Eigen::Matrix2d r = PitchMatrix(config.sled.pitch);
     const Vector2d p = r * s.q.head<2>(), v = r * s.qd.head<2>();
@@ -427,32 +464,30 @@ RunResult Simulate(const SimulationConfig& config, const std::function<void(doub
         r.channels[c++].values.push_back(e.sphere_deflection[i] / kInch);
       }
     }
-    // Head strike: the first contact of the head with the structure ahead or a knee.
-    bool touching = false;
-    std::string with;
+    // Head strike: the head's contacts with the structure ahead, and with the knees.
+    auto record = [&](HeadContact* c, bool touching, const std::string& with) {
+      if (!touching) return;
+      if (!c->happened) {
+        c->happened = true;
+        c->with = with;
+        c->time = s.t;
+        Vector2d v = e.velocity[head];
+        if (!sled_frame) v -= Vector2d(config.sled.Velocity(s.t), 0);
+        c->speed = v.norm();
+      }
+      c->end = s.t;
+    };
     for (std::size_t i = 0; i < env.contacts.size(); ++i) {
       const PlaneContact& pc = env.contacts[i];
       const std::string& sname = env.surfaces[pc.surface].name;
-      if (pc.segment == head && e.contact_force[i] > 0 &&
-          (sname == "seat_ahead" || sname == "bulkhead")) {
-        touching = true;
-        with = sname;
-      }
+      record(&r.head_strike,
+             pc.segment == head && e.contact_force[i] > 0 &&
+                 (sname == "seat_ahead" || sname == "bulkhead"),
+             sname);
     }
     for (std::size_t i = 0; i < env.sphere_contacts.size(); ++i)
-      if (e.sphere_force[i] > 0 && env.sphere_contacts[i].segment_a == head) {
-        touching = true;
-        with = env.sphere_contacts[i].name;
-      }
-    if (touching && !r.head_strike) {
-      r.head_strike = true;
-      r.head_strike_with = with;
-      r.head_strike_time = s.t;
-      Vector2d v = e.velocity[head];
-      if (!sled_frame) v -= Vector2d(config.sled.Velocity(s.t), 0);
-      r.head_strike_speed = v.norm();
-    }
-    if (touching) r.head_contact_end = s.t;
+      record(&r.head_knee, e.sphere_force[i] > 0 && env.sphere_contacts[i].segment_a == head,
+             env.sphere_contacts[i].name);
     if (progress && k % 200 == 0) progress(static_cast<double>(k) / static_cast<double>(steps));
     if (!last) s = next;
   }

@@ -87,6 +87,14 @@ struct HicResult {
 /// t1 and t2 range over the samples (no interior refinement). Interim: sim/injury replaces it.
 HicResult SimpleHic(const std::vector<double>& t, const std::vector<double>& a_g, double window);
 
+struct HeadContact {
+  bool happened = false;
+  std::string with;  ///< surface or sphere-contact name
+  double time = 0;   ///< s, first contact
+  double speed = 0;  ///< m/s, head centre relative to the sled at first contact
+  double end = 0;    ///< s, last instant in contact
+};
+
 struct RunResult {
   std::vector<std::string> segment_names;
   std::vector<double> lateral;  ///< y of each segment centre, m
@@ -101,9 +109,9 @@ struct RunResult {
   double energy_error = 0;  ///< |energy-balance residual| max over the run / peak KE
   double peak_kinetic_energy = 0;
   double head_excursion = 0;  ///< max forward travel of the head centre in the sled frame, m
-  bool head_strike = false;
-  std::string head_strike_with;
-  double head_strike_time = 0, head_strike_speed = 0, head_contact_end = 0;
+  /// The head's first contact with the structure ahead (the seat back or bulkhead: a head
+  /// strike in the sense of 25.562(c)(5)) and, separately, with the occupant's own knees.
+  HeadContact head_strike, head_knee;
   const Channel* Find(const std::string& name) const;
 };
 

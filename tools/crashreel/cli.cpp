@@ -453,7 +453,7 @@ int Demo(const Arguments& a, std::ostream& out) {
     }
   std::vector<std::pair<std::string, double>> stills = {{"start", t0},
                                                         {"max-head-excursion", t_excursion}};
-  if (run.head_strike) stills.push_back({"head-strike", run.head_strike_time});
+  if (run.head_strike.happened) stills.push_back({"head-strike", run.head_strike.time});
   stills.push_back({"end", t1});
   for (const auto& [name, time] : stills) {
     const double t = std::clamp(time, t0, t1);

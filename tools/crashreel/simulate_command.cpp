@@ -27,6 +27,13 @@ std::string Num(double v, const char* format = "%.6g") {
   return buffer;
 }
 
+std::string ContactJson(const dynamics::HeadContact& c) {
+  if (!c.happened) return "null";
+  return "{\"with\": \"" + c.with + "\", \"t\": " + Num(c.time) +
+         ", \"speed_ft_s\": " + Num(c.speed / (12 * kInch)) + ", \"contact_end\": " + Num(c.end) +
+         "}";
+}
+
 void WriteText(const std::filesystem::path& path, const std::string& text) {
   OutputFile file(path);
   {
@@ -124,12 +131,12 @@ dynamics::RunResult WriteRun(const dynamics::SimulationConfig& config, const std
   s.shoulder_belt_peak_lb = PeakOf(r, "shoulder_belt_lb");
   s.lumbar_compression_lb = PeakOf(r, "lumbar_compression_lb");
   injury::FarMeasures far;
-  // FAR: HIC over the head contact when there is one, else over the whole record.
-  if (r.head_strike) {
-    const double t0 = r.head_strike_time, t1 = std::max(r.head_contact_end, t0 + 2e-4);
+  // FAR 25.562(c)(5): HIC over the head's contact with the seat or structure ahead; with no
+  // such contact the HIC requirement does not apply (a head meeting its own knees is not a
+  // strike on structure: it is reported, with HIC36 above, but not checked).
+  if (r.head_strike.happened) {
+    const double t0 = r.head_strike.time, t1 = std::max(r.head_strike.end, t0 + 2e-4);
     far.hic = injury::Hic(t, head, injury::HicOptions{injury::kUnlimitedWindow, t0, t1}).hic;
-  } else {
-    far.hic = injury::Hic(t, head, injury::HicOptions{injury::kUnlimitedWindow, {}, {}}).hic;
   }
   far.lumbar_compression_lb = s.lumbar_compression_lb;
   if (r.Find("shoulder_belt_lb")) far.strap_tension_lb.push_back(s.shoulder_belt_peak_lb);
@@ -160,13 +167,8 @@ dynamics::RunResult WriteRun(const dynamics::SimulationConfig& config, const std
     << "  \"far\": {\"pass\": " << (s.far_pass ? "true" : "false") << ", \"checks\": [" << checks
     << "]},\n"
     << "  \"max_head_excursion_in\": " << Num(r.head_excursion / kInch) << ",\n"
-    << "  \"head_strike\": ";
-  if (r.head_strike)
-    j << "{\"with\": \"" << r.head_strike_with << "\", \"t\": " << Num(r.head_strike_time)
-      << ", \"speed_ft_s\": " << Num(r.head_strike_speed / (12 * kInch))
-      << ", \"contact_end\": " << Num(r.head_contact_end) << "},\n";
-  else
-    j << "null,\n";
+    << "  \"head_strike\": " << ContactJson(r.head_strike) << ",\n"
+    << "  \"head_knee_contact\": " << ContactJson(r.head_knee) << ",\n";
   j << "  \"energy_residual_of_peak_ke\": " << Num(r.energy_error) << "\n}\n";
   s.json = j.str();
   WriteText(dir / "summary.json", s.json);
@@ -217,10 +219,14 @@ int SimulateCommand(const Arguments& a, std::ostream& out, const std::filesystem
   out << "  lap belt " << Num(s.lap_belt_peak_lb, "%.0f") << " lb, lumbar compression "
       << Num(s.lumbar_compression_lb, "%.0f") << " lb, max head excursion "
       << Num(r.head_excursion / kInch, "%.1f") << " in\n";
-  if (r.head_strike)
-    out << "  head strike (" << r.head_strike_with << ") at "
-        << Num(r.head_strike_time * 1000, "%.1f") << " ms, "
-        << Num(r.head_strike_speed / (12 * kInch), "%.1f") << " ft/s\n";
+  if (r.head_strike.happened)
+    out << "  head strike on the " << (r.head_strike.with == "bulkhead" ? "bulkhead" : "seat ahead")
+        << " at " << Num(r.head_strike.time * 1000, "%.1f") << " ms, "
+        << Num(r.head_strike.speed / (12 * kInch), "%.1f") << " ft/s\n";
+  if (r.head_knee.happened)
+    out << "  head meets the knees at " << Num(r.head_knee.time * 1000, "%.1f") << " ms, "
+        << Num(r.head_knee.speed / (12 * kInch), "%.1f") << " ft/s\n";
+  if (!r.head_strike.happened) out << "  no head strike on structure: HIC not checked\n";
   out << "  FAR " << (s.far_pass ? "pass" : "FAIL") << "\n" << s.far_text;
   out << "  energy residual " << Num(r.energy_error * 100, "%.2f") << " % of peak KE\n";
   return 0;

@@ -37,8 +37,8 @@ TEST(Simulation, Far25Test2Runs) {
       "(%.3f-%.3f), excursion %.1f in, strike %d %s at %.3f s %.1f ft/s, energy residual %.2e\n",
       Peak(r, "head_ar_g"), Peak(r, "chest_ar_g"), Peak(r, "pelvis_ar_g"), Peak(r, "lap_belt_lb"),
       Peak(r, "lumbar_compression_lb"), hic.value, hic.t1, hic.t2, r.head_excursion / kInch,
-      r.head_strike, r.head_strike_with.c_str(), r.head_strike_time,
-      r.head_strike_speed / (12 * kInch), r.energy_error);
+      r.head_strike.happened, r.head_strike.with.c_str(), r.head_strike.time,
+      r.head_strike.speed / (12 * kInch), r.energy_error);
   EXPECT_GT(Peak(r, "lap_belt_lb"), 500);
 }
 
@@ -93,8 +93,8 @@ TEST(Simulation, LapBeltedOccupantJackKnifesWithoutRollingThePelvis) {
 TEST(Simulation, HeadStrikeOnTheSeatAheadIsStable) {
   const RunResult r = Simulate(Far25Test2());  // seat row 35 in ahead by default
   const Motion m = MotionOf(r);
-  EXPECT_TRUE(r.head_strike);
-  EXPECT_EQ(r.head_strike_with, "seat_ahead");
+  EXPECT_TRUE(r.head_strike.happened);
+  EXPECT_EQ(r.head_strike.with, "seat_ahead");
   EXPECT_LT(m.pelvis_rotation_deg, 45);
   EXPECT_LT(Peak(r, "head_ar_g"), 300);
   EXPECT_LT(r.energy_error, 0.01);
