@@ -207,12 +207,14 @@ double OccupantModel::JointTorque(int i, double angle, double rate, double* cons
   const double hold = hold_[Coordinate(i)];
   *conservative = hold + spring + stop + limit;
   if (!options_.dissipation) return *conservative;
-  // Unloading: the excess shrinks (rate towards neutral).
+  // Unloading: the excess shrinks (rate towards neutral). The stop's dissipation blends in
+  // over 0.5 rad/s of unloading rate (joints swing at 10-50 rad/s in a run): a 0.05 rad/s
+  // switch cost RK4 its order, and halving the step moved a head-knee impact's HIC by 1.7 %.
   const double opening = x > 0 ? rate : -rate;
-  stop *= 1 - j.dissipation * UnloadingBlend(opening, 0.05);
+  stop *= 1 - j.dissipation * UnloadingBlend(opening, 0.5);
   // Beyond a limit, unloading is a rate back into the range (the limit torque's sign).
   const double limit_opening = limit < 0 ? rate : -rate;
-  limit *= 1 - j.dissipation * UnloadingBlend(limit_opening, 0.05);
+  limit *= 1 - j.dissipation * UnloadingBlend(limit_opening, 0.5);
   return hold + spring + stop + limit - j.viscous * rate;
 }
 

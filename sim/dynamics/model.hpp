@@ -107,7 +107,10 @@ struct ModelOptions {
   double gravity = kStandardGravity;  ///< m/s², acting along ground +z
   bool contacts = true;               ///< surfaces, sphere contacts and belts
   bool dissipation = true;            ///< hysteresis, viscous damping, friction
-  double slip_speed = 0.01;           ///< friction regularisation, m/s
+  /// Friction regularisation, m/s: below it friction is viscous, so a loaded contact creeps at
+  /// a rate proportional to it (0.01 let the settled occupant's head drift 1.8 deg in 200 ms;
+  /// smaller costs RK4 stability at 0.1 ms on the feet: μN/v over a foot's mass times h).
+  double slip_speed = 0.003;
   /// Hysteresis blends in over this unloading rate, m/s. 5 cm/s: impacts are metres per
   /// second, and a sharper switch (2 mm/s was tried) costs RK4 its order at every rebound:
   /// halving the step then moved the HIC of a head-knee impact by 2-6 %, now 0.2 %.

@@ -320,11 +320,14 @@ PreparedRun Prepare(const SimulationConfig& config) {
   // cushions, the upper torso at its requested pitch (the lumbar joint takes up the pelvis's
   // roll), neck, head and arms at their requested angles, hips and knees where the pan and
   // the floor put the legs. Two passes: the holds move the root a little.
-  std::vector<int> held;
+  std::vector<int> held, legs;
   for (const char* name : {"upper_torso", "neck", "head", "right_upper_arm", "right_forearm",
                            "left_upper_arm", "left_forearm"})
     if (const int i = settle.SegmentIndex(name); i >= 0)
       held.push_back(OccupantModel::Coordinate(i));
+  for (const char* name : {"right_thigh", "right_lower_leg", "left_thigh", "left_lower_leg"})
+    if (const int i = settle.SegmentIndex(name); i >= 0)
+      legs.push_back(OccupantModel::Coordinate(i));
   const int lumbar = OccupantModel::Coordinate(settle.SegmentIndex("upper_torso"));
   VectorQ target = q0, hold = VectorQ::Zero();
   if (settle_steps > 0) {
@@ -337,6 +340,7 @@ PreparedRun Prepare(const SimulationConfig& config) {
       Evaluation e;
       settle.Evaluate(0, target, VectorQ::Zero(), &e);
       for (int c : held) hold[c] -= e.generalised_force[c];
+      for (int c : legs) hold[c] -= e.generalised_force[c];
       settle.SetHold(hold);
     }
   }

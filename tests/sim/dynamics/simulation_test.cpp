@@ -100,5 +100,96 @@ TEST(Simulation, HeadStrikeOnTheSeatAheadIsStable) {
   EXPECT_LT(r.energy_error, 0.01);
 }
 
+// Settling ends at rest in the posture asked for: the torso, neck, head and arms at their
+// requested pitches (they used to droop: the head 18 deg), the pelvis within a few degrees (it
+// rolls back on the cushions), and then 200 ms more at 1 g move nothing.
+TEST(Simulation, SettlesToRestInTheRequestedPosture) {
+  constexpr double kDeg = 3.14159265358979323846 / 180;
+  SimulationConfig c = Far25Test2();
+  const PreparedRun run = Prepare(c);
+  std::vector<Eigen::Vector2d> pos;
+  std::vector<double> pitch;
+  run.model.SledFramePlacement(0, run.q, &pos, &pitch);
+  const auto& segments = run.model.segments();
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    const std::string& name = segments[i].name;
+    const double error = (pitch[i] - c.posture.pitch.at(name)) / kDeg;
+    std::printf("%-16s pitch %7.2f deg, asked %7.2f\n", name.c_str(), pitch[i] / kDeg,
+                c.posture.pitch.at(name) / kDeg);
+    const bool held = name == "upper_torso" || name == "neck" || name == "head" ||
+                      name.find("arm") != std::string::npos;
+    if (held) {
+      EXPECT_LT(std::abs(error), 1.0) << name;
+    }
+    if (name == "lower_torso") {
+      EXPECT_LT(std::abs(error), 4.0) << name;
+    }
+  }
+  EXPECT_LT(run.model.KineticEnergy(run.q, run.qd), 1e-3);  // J
+  // 200 ms more on the still sled.
+  ModelOptions o = run.model.options();
+  o.sled = SledMotion{};
+  OccupantModel still(segments, run.model.environment(), o);
+  still.SetNeutral(run.model.neutral());
+  still.SetHold(run.model.hold());
+  IntegratorState s;
+  s.q = run.q;
+  s.qd = run.qd;
+  for (int k = 0; k < 2000; ++k) StepRk4(still, c.step, &s);
+  std::vector<Eigen::Vector2d> pos2;
+  std::vector<double> pitch2;
+  still.SledFramePlacement(0, s.q, &pos2, &pitch2);
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    EXPECT_LT((pos2[i] - pos[i]).norm(), 2e-3) << segments[i].name;  // m
+    EXPECT_LT(std::abs(pitch2[i] - pitch[i]) / kDeg, 0.5) << segments[i].name;
+  }
+}
+
+// The seed's bulkhead case (1993 report): 35 in ahead, 16.9 g triangle over 160 ms at 44 ft/s,
+// lap belt, F = A (e^{B d} - 1) + C d' with A = 720 lb, B = 0.71 /in, C0 = 1 lb s/in. The head
+// strikes the bulkhead, before it meets the knees, where the geometry says: at the first
+// contact the skull's forward extreme (computed here from the written pose, not by the
+// model's support point) is on the bulkhead plane.
+TEST(Simulation, SeedBulkheadCaseStrikesTheBulkhead) {
+  SimulationConfig c;
+  c.sled.pulse = Pulse::Triangle(16.9 * kStandardGravity, 0.080, 0.160);
+  c.sled.initial_speed = 44 * 12 * kInch;
+  c.front = FrontKind::kBulkhead;
+  c.row_pitch = 35 * kInch;
+  c.front_contact.law.kind = ForceLaw::Kind::kExponential;
+  c.front_contact.law.A = 720 * kPoundForce;
+  c.front_contact.law.B = 0.71 / kInch;
+  c.front_contact.damping.hysteresis = 0;
+  c.front_contact.damping.viscous = 1.0 * kPoundForce / kInch;
+  c.output_interval = c.step;  // poses at every step, to find the instant of contact
+  const RunResult r = Simulate(c);
+  ASSERT_TRUE(r.head_strike.happened);
+  EXPECT_EQ(r.head_strike.with, "bulkhead");
+  if (r.head_knee.happened) {
+    EXPECT_LT(r.head_strike.time, r.head_knee.time);
+  }
+  std::printf("bulkhead strike at %.4f s, %.1f ft/s\n", r.head_strike.time,
+              r.head_strike.speed / (12 * kInch));
+  EXPECT_GT(r.head_strike.speed / (12 * kInch), 30);
+  const std::size_t head = 3;
+  ASSERT_EQ(r.segment_names[head], "head");
+  const ContactEllipse& skull = c.occupant[head].ellipses[0];
+  auto front = [&](std::size_t k) {
+    const double theta = r.pose_pitch[k][head];
+    const Eigen::Vector2d centre =
+        r.pose_position[k][head] +
+        PitchMatrix(theta) * Eigen::Vector2d(skull.centre.x(), skull.centre.z());
+    const double phi = theta + skull.pitch;  // the ellipse's a axis from +x
+    return centre.x() + std::hypot(skull.a * std::cos(phi), skull.c * std::sin(phi));
+  };
+  std::size_t k = 0;
+  while (k + 1 < r.pose_times.size() && r.pose_times[k] < r.head_strike.time - 1e-9) ++k;
+  std::printf("skull front %.4f in before, %.4f in at the first contact; bulkhead at 35 in\n",
+              front(k - 1) / kInch, front(k) / kInch);
+  EXPECT_LT(front(k - 1), c.row_pitch);
+  EXPECT_GE(front(k), c.row_pitch);
+  EXPECT_LT(front(k) - c.row_pitch, 0.05 * kInch);  // one step at 13 m/s: 1.3 mm
+}
+
 }  // namespace
 }  // namespace crashreel::dynamics
