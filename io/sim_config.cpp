@@ -94,17 +94,25 @@ class ConfigReader {
   std::string name_;
 };
 
-CushionConfig ReadContact(const ConfigReader& r, const YAML::Node& node, CushionConfig c) {
+// A contact law and its damping; keys not given keep those of `c` (the default) while the law
+// stays of the default's kind; a change of kind starts the law afresh (and needs its constants).
+// Sphere contacts between segments have no friction: `friction` is refused for them.
+CushionConfig ReadContact(const ConfigReader& r, const YAML::Node& node, const std::string& where,
+                          CushionConfig c, bool has_friction = true) {
   std::string law = "polynomial";
   if (node.IsMap() && node["law"])
-    law = r.Choice(node["law"], "law", {"polynomial", "exponential"});
+    law = r.Choice(node["law"], where + " law", {"polynomial", "exponential"});
   const bool exponential = law == "exponential";
+  const ForceLaw::Kind kind =
+      exponential ? ForceLaw::Kind::kExponential : ForceLaw::Kind::kPolynomial;
+  const bool same_kind = kind == c.law.kind;
   ForceLaw f;
-  f.kind = exponential ? ForceLaw::Kind::kExponential : ForceLaw::Kind::kPolynomial;
+  if (same_kind) f = c.law;
+  f.kind = kind;
   Damping d = c.damping;
-  if (exponential) d.hysteresis = 0;
+  if (exponential && !same_kind) d.hysteresis = 0;
   bool has_a = false, has_b = false, has_k1 = false;
-  r.ForEach(node, "contact",
+  r.ForEach(node, where,
             {"law", "A_lb", "B_per_in", "C0_lb_s_in", "k1_lb_in", "k3_lb_in3", "restitution",
              "c_lb_s_in", "friction"},
             [&](const std::string& key, const YAML::Node& v) {
@@ -112,6 +120,9 @@ CushionConfig ReadContact(const ConfigReader& r, const YAML::Node& node, Cushion
               const bool poly_key = key == "k1_lb_in" || key == "k3_lb_in3" || key == "c_lb_s_in";
               if ((exp_key && !exponential) || (poly_key && exponential))
                 r.Fail(v, key + " does not apply to the " + law + " law");
+              if (key == "friction" && !has_friction)
+                r.Fail(v, "friction does not apply to " + where +
+                              " (a contact between segments has no friction)");
               if (key == "A_lb") f.A = r.Positive(v, key) * kPoundForce, has_a = true;
               if (key == "B_per_in") f.B = r.Positive(v, key) / kInch, has_b = true;
               if (key == "C0_lb_s_in") d.viscous = r.NonNegative(v, key) * kPoundForce / kInch;
@@ -125,15 +136,23 @@ CushionConfig ReadContact(const ConfigReader& r, const YAML::Node& node, Cushion
               }
               if (key == "friction") c.friction = r.Within(v, key, 0, 2);
             });
-  if (exponential && (!has_a || !has_b))
+  if (exponential && !same_kind && (!has_a || !has_b))
     r.Fail(node, "the exponential law needs A_lb and B_per_in");
-  if (!exponential && !has_k1) {
-    f.k1 = c.law.k1;
-    if (f.k3 == 0) f.k3 = c.law.k3;
-  }
+  if (!exponential && !same_kind && !has_k1) r.Fail(node, "the polynomial law needs k1_lb_in");
   c.law = f;
   c.damping = d;
   return c;
+}
+
+void ReadSeat(const ConfigReader& r, const YAML::Node& node, SimulationConfig* c) {
+  r.ForEach(node, "seat", {"pan", "back", "floor", "knees"},
+            [&](const std::string& key, const YAML::Node& v) {
+              if (key == "pan") c->pan = ReadContact(r, v, "seat pan", c->pan);
+              if (key == "back") c->back = ReadContact(r, v, "seat back", c->back);
+              if (key == "floor") c->floor = ReadContact(r, v, "seat floor", c->floor);
+              if (key == "knees")
+                c->knee_contact = ReadContact(r, v, "seat knees", c->knee_contact, false);
+            });
 }
 
 // A measured or designed pulse: a channel CSV (io/channels_csv.hpp) beside the config with a
@@ -178,7 +197,7 @@ SimConfigFile ParseSimConfig(const std::string& text, const std::string& name) {
   r.ForEach(
       root, "the simulation config",
       {"pulse", "initial_speed_ft_s", "pitch_deg", "duration_ms", "step_ms", "output_ms",
-       "settle_ms", "restraint", "belt_slack_in", "ahead"},
+       "settle_ms", "restraint", "belt_slack_in", "ahead", "seat"},
       [&](const std::string& key, const YAML::Node& v) {
         if (key == "pulse") {
           has_pulse = true;
@@ -233,6 +252,7 @@ SimConfigFile ParseSimConfig(const std::string& text, const std::string& name) {
                         : s == "lap" ? Restraint::kLap
                                      : Restraint::kLapShoulder;
         }
+        if (key == "seat") ReadSeat(r, v, &c);
         if (key == "ahead") {
           r.ForEach(
               v, "ahead", {"kind", "row_pitch_in", "contact"},
@@ -244,7 +264,8 @@ SimConfigFile ParseSimConfig(const std::string& text, const std::string& name) {
                                           : FrontKind::kBulkhead;
                 }
                 if (k == "row_pitch_in") c.row_pitch = r.Within(n, k, 20, 80) * kInch;
-                if (k == "contact") c.front_contact = ReadContact(r, n, c.front_contact);
+                if (k == "contact")
+                  c.front_contact = ReadContact(r, n, "ahead contact", c.front_contact);
               });
         }
       });

@@ -61,6 +61,36 @@ TEST(SimConfig, TablePulseFromAChannelFile) {
   }
 }
 
+TEST(SimConfig, SeatContactsWithDefaultsFromTheModel) {
+  const SimulationConfig defaults;
+  const SimConfigFile f = ParseSimConfig(
+      "pulse: far25-562-test2\n"
+      "seat:\n"
+      "  pan: { k1_lb_in: 200, k3_lb_in3: 100, restitution: 0.5, c_lb_s_in: 0.3, friction: 0.5 }\n"
+      "  back: { k1_lb_in: 80 }\n"
+      "  floor: { law: exponential, A_lb: 500, B_per_in: 0.5, C0_lb_s_in: 2 }\n"
+      "  knees: { restitution: 0.3 }\n",
+      "run.yaml");
+  const SimulationConfig& c = f.config;
+  EXPECT_EQ(c.pan.law.kind, ForceLaw::Kind::kPolynomial);
+  EXPECT_NEAR(c.pan.law.k1, 35025.367049, 1e-5);        // N/m
+  EXPECT_NEAR(c.pan.law.k3, 27144713.75263, 1e-4);      // N/m³
+  EXPECT_NEAR(c.pan.damping.hysteresis, 0.75, 1e-12);   // 1 − e²
+  EXPECT_NEAR(c.pan.damping.viscous, 52.538051, 1e-5);  // N·s/m
+  EXPECT_NEAR(c.pan.friction, 0.5, 1e-12);
+  // Keys not given keep the defaults.
+  EXPECT_NEAR(c.back.law.k1, 14010.146820, 1e-5);
+  EXPECT_NEAR(c.back.law.k3, defaults.back.law.k3, 1e-6);
+  EXPECT_NEAR(c.back.damping.hysteresis, defaults.back.damping.hysteresis, 1e-12);
+  EXPECT_NEAR(c.back.friction, defaults.back.friction, 1e-12);
+  EXPECT_EQ(c.floor.law.kind, ForceLaw::Kind::kExponential);
+  EXPECT_NEAR(c.floor.law.A, 2224.110808, 1e-5);  // N
+  EXPECT_NEAR(c.floor.law.B, 19.685039, 1e-5);    // 1/m
+  EXPECT_NEAR(c.floor.damping.viscous, 350.253670, 1e-5);
+  EXPECT_NEAR(c.knee_contact.damping.hysteresis, 0.91, 1e-12);
+  EXPECT_NEAR(c.knee_contact.law.k1, defaults.knee_contact.law.k1, 1e-9);
+}
+
 std::string ErrorOf(const std::string& text) {
   try {
     ParseSimConfig(text, "run.yaml");
@@ -104,6 +134,28 @@ TEST(SimConfig, ErrorsNameFileAndLine) {
       {"pulse: [1, 2\n", "run.yaml:2: YAML syntax error"},
   };
   for (const Case& c : cases) EXPECT_THAT(ErrorOf(c.text), HasSubstr(c.message)) << c.text;
+}
+
+struct ErrorCase {
+  const char* text;
+  const char* message;
+};
+
+// Misspelt keys, impossible values, friction between segments.
+TEST(SimConfig, SeatErrors) {
+  const ErrorCase cases[] = {
+      {"pulse: far25-562-test2\nseat:\n  pan: { k1_lb_in: 100 }\n  bak: { k1_lb_in: 50 }\n",
+       "run.yaml:4: unknown key 'bak' in seat (did you mean 'back'?)"},
+      {"pulse: far25-562-test2\nseat:\n  pan: { k1_lb_in: 100, restitutoin: 0.5 }\n",
+       "run.yaml:3: unknown key 'restitutoin' in seat pan (did you mean 'restitution'?)"},
+      {"pulse: far25-562-test2\nseat: { pan: { k1_lb_in: -100 } }\n",
+       "run.yaml:2: k1_lb_in must be greater than 0, got -100"},
+      {"pulse: far25-562-test2\nseat:\n  floor: { law: exponential, A_lb: 500 }\n",
+       "run.yaml:3: the exponential law needs A_lb and B_per_in"},
+      {"pulse: far25-562-test2\nseat:\n  knees: { friction: 0.2 }\n",
+       "run.yaml:3: friction does not apply to seat knees"},
+  };
+  for (const ErrorCase& c : cases) EXPECT_THAT(ErrorOf(c.text), HasSubstr(c.message)) << c.text;
 }
 
 }  // namespace
