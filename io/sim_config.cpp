@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <array>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -18,6 +19,8 @@ namespace {
 using namespace dynamics;
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kLbPerIn = kPoundForce / kInch;
+constexpr double kLbPerIn3 = kPoundForce / (kInch * kInch * kInch);
 
 int Line(const YAML::Node& node) { return node.Mark().line + 1; }
 
@@ -77,6 +80,13 @@ class ConfigReader {
       Fail(node,
            key + " must be from " + Format(lo) + " to " + Format(hi) + ", got " + node.Scalar());
     return v;
+  }
+  // A two-number list such as [x, z]; `form` names its elements for the message.
+  std::array<double, 2> Pair(const YAML::Node& node, const std::string& key,
+                             const std::string& form) const {
+    if (!node.IsSequence() || node.size() != 2)
+      Fail(node, key + " must be a list of two numbers " + form);
+    return {Number(node[0], key), Number(node[1], key)};
   }
   std::string Choice(const YAML::Node& node, const std::string& key,
                      const std::vector<std::string_view>& list) const {
@@ -144,6 +154,62 @@ CushionConfig ReadContact(const ConfigReader& r, const YAML::Node& node, const s
   return c;
 }
 
+Restraint RestraintType(const ConfigReader& r, const YAML::Node& node, const std::string& key) {
+  const std::string s = r.Choice(node, key, {"none", "lap", "lap-shoulder"});
+  return s == "none" ? Restraint::kNone : s == "lap" ? Restraint::kLap : Restraint::kLapShoulder;
+}
+
+// One strap: its anchor (sled frame, inches) and its polynomial law.
+void ReadBelt(const ConfigReader& r, const YAML::Node& node, const std::string& where,
+              Eigen::Vector2d* anchor, ForceLaw* law) {
+  r.ForEach(node, where, {"anchor_in", "stiffness_lb_in", "k3_lb_in3"},
+            [&](const std::string& key, const YAML::Node& v) {
+              const std::string name = where + " " + key;
+              if (key == "anchor_in") {
+                r.Pair(v, name, "[x, z] (inches, x forward, z down)");
+                *anchor = Eigen::Vector2d(r.Within(v[0], name + " x", -100, 100),
+                                          r.Within(v[1], name + " z", -100, 100)) *
+                          kInch;
+              }
+              if (key == "stiffness_lb_in") law->k1 = r.Positive(v, name) * kLbPerIn;
+              if (key == "k3_lb_in3") law->k3 = r.NonNegative(v, name) * kLbPerIn3;
+            });
+  law->kind = ForceLaw::Kind::kPolynomial;
+}
+
+// `restraint: lap` or a map of the belt settings; `*slack` is set to the slack_in node if given.
+void ReadRestraint(const ConfigReader& r, const YAML::Node& node, SimulationConfig* c,
+                   std::optional<YAML::Node>* slack) {
+  if (node.IsScalar()) {
+    c->restraint = RestraintType(r, node, "restraint");
+    return;
+  }
+  if (!node.IsMap()) r.Fail(node, "restraint must be none, lap, lap-shoulder or a map with a type");
+  if (!node["type"]) r.Fail(node, "restraint needs a type (none, lap or lap-shoulder)");
+  c->restraint = RestraintType(r, node["type"], "restraint type");
+  r.ForEach(node, "restraint", {"type", "slack_in", "lap", "shoulder", "restitution", "c_lb_s_in"},
+            [&](const std::string& key, const YAML::Node& v) {
+              if (key == "type") return;
+              if (c->restraint == Restraint::kNone)
+                r.Fail(v, "restraint " + key + " does not apply to type none (no belt)");
+              if (key == "shoulder" && c->restraint != Restraint::kLapShoulder)
+                r.Fail(v, "restraint shoulder needs type lap-shoulder (the type is lap)");
+              if (key == "slack_in") {
+                c->belt_slack = r.Within(v, "restraint slack_in", 0, 12) * kInch;
+                slack->emplace(v);
+              }
+              if (key == "lap") ReadBelt(r, v, "restraint lap", &c->lap_anchor, &c->lap_law);
+              if (key == "shoulder")
+                ReadBelt(r, v, "restraint shoulder", &c->shoulder_anchor, &c->shoulder_law);
+              if (key == "restitution") {
+                const double e = r.Within(v, "restraint restitution", 0, 1);
+                c->belt_damping.hysteresis = 1 - e * e;
+              }
+              if (key == "c_lb_s_in")
+                c->belt_damping.viscous = r.NonNegative(v, "restraint c_lb_s_in") * kLbPerIn;
+            });
+}
+
 void ReadSeat(const ConfigReader& r, const YAML::Node& node, SimulationConfig* c) {
   r.ForEach(node, "seat", {"pan", "back", "floor", "knees"},
             [&](const std::string& key, const YAML::Node& v) {
@@ -194,6 +260,7 @@ SimConfigFile ParseSimConfig(const std::string& text, const std::string& name) {
   std::optional<double> speed, pitch;
   const NamedPulse* row = nullptr;
   bool has_pulse = false;
+  std::optional<YAML::Node> top_slack, map_slack;
   r.ForEach(
       root, "the simulation config",
       {"pulse", "initial_speed_ft_s", "pitch_deg", "duration_ms", "step_ms", "output_ms",
@@ -245,13 +312,11 @@ SimConfigFile ParseSimConfig(const std::string& text, const std::string& name) {
         if (key == "step_ms") c.step = r.Within(v, key, 0.001, 1) / 1000;
         if (key == "output_ms") c.output_interval = r.Within(v, key, 0.1, 100) / 1000;
         if (key == "settle_ms") c.settle = r.Within(v, key, 0, 2000) / 1000;
-        if (key == "belt_slack_in") c.belt_slack = r.Within(v, key, 0, 12) * kInch;
-        if (key == "restraint") {
-          const std::string s = r.Choice(v, key, {"none", "lap", "lap-shoulder"});
-          c.restraint = s == "none"  ? Restraint::kNone
-                        : s == "lap" ? Restraint::kLap
-                                     : Restraint::kLapShoulder;
+        if (key == "belt_slack_in") {
+          c.belt_slack = r.Within(v, key, 0, 12) * kInch;
+          top_slack.emplace(v);
         }
+        if (key == "restraint") ReadRestraint(r, v, &c, &map_slack);
         if (key == "seat") ReadSeat(r, v, &c);
         if (key == "ahead") {
           r.ForEach(
@@ -269,6 +334,13 @@ SimConfigFile ParseSimConfig(const std::string& text, const std::string& name) {
               });
         }
       });
+  if (top_slack && map_slack) {
+    const bool top_later = Line(*top_slack) > Line(*map_slack);
+    r.Fail(top_later ? *top_slack : *map_slack,
+           "the belt slack is given twice (belt_slack_in on line " +
+               std::to_string(Line(*top_slack)) + ", restraint slack_in on line " +
+               std::to_string(Line(*map_slack)) + "); give one");
+  }
   if (!has_pulse) r.Fail(root, "the config needs a pulse (e.g. pulse: far25-562-test2)");
   if (row) {
     c.sled.pulse =

@@ -91,6 +91,41 @@ TEST(SimConfig, SeatContactsWithDefaultsFromTheModel) {
   EXPECT_NEAR(c.knee_contact.law.k1, defaults.knee_contact.law.k1, 1e-9);
 }
 
+TEST(SimConfig, RestraintScalarOrMap) {
+  const SimConfigFile scalar =
+      ParseSimConfig("pulse: far25-562-test2\nrestraint: lap-shoulder\nbelt_slack_in: 1\n", "a");
+  EXPECT_EQ(scalar.config.restraint, Restraint::kLapShoulder);
+  EXPECT_NEAR(scalar.config.belt_slack, 0.0254, 1e-12);
+
+  const SimConfigFile f = ParseSimConfig(
+      "pulse: far25-562-test2\n"
+      "restraint:\n"
+      "  type: lap-shoulder\n"
+      "  slack_in: 1.5\n"
+      "  lap: { anchor_in: [-2, -13], stiffness_lb_in: 1200, k3_lb_in3: 10 }\n"
+      "  shoulder: { anchor_in: [-8, -40], stiffness_lb_in: 900 }\n"
+      "  restitution: 0.6\n"
+      "  c_lb_s_in: 0.5\n",
+      "run.yaml");
+  const SimulationConfig& c = f.config;
+  EXPECT_EQ(c.restraint, Restraint::kLapShoulder);
+  EXPECT_NEAR(c.belt_slack, 0.0381, 1e-12);
+  EXPECT_NEAR(c.lap_anchor.x(), -0.0508, 1e-12);  // x forward, z down (m)
+  EXPECT_NEAR(c.lap_anchor.y(), -0.3302, 1e-12);
+  EXPECT_NEAR(c.lap_law.k1, 210152.202296, 1e-5);   // N/m
+  EXPECT_NEAR(c.lap_law.k3, 2714471.375263, 1e-5);  // N/m³
+  EXPECT_NEAR(c.shoulder_anchor.x(), -0.2032, 1e-12);
+  EXPECT_NEAR(c.shoulder_anchor.y(), -1.016, 1e-12);
+  EXPECT_NEAR(c.shoulder_law.k1, 157614.151722, 1e-5);
+  EXPECT_NEAR(c.shoulder_law.k3, 0, 1e-12);
+  EXPECT_NEAR(c.belt_damping.hysteresis, 0.64, 1e-12);
+  EXPECT_NEAR(c.belt_damping.viscous, 87.563418, 1e-5);  // N·s/m
+
+  const SimConfigFile none =
+      ParseSimConfig("pulse: far25-562-test2\nrestraint: { type: none }\n", "b");
+  EXPECT_EQ(none.config.restraint, Restraint::kNone);
+}
+
 std::string ErrorOf(const std::string& text) {
   try {
     ParseSimConfig(text, "run.yaml");
@@ -154,6 +189,39 @@ TEST(SimConfig, SeatErrors) {
        "run.yaml:3: the exponential law needs A_lb and B_per_in"},
       {"pulse: far25-562-test2\nseat:\n  knees: { friction: 0.2 }\n",
        "run.yaml:3: friction does not apply to seat knees"},
+  };
+  for (const ErrorCase& c : cases) EXPECT_THAT(ErrorOf(c.text), HasSubstr(c.message)) << c.text;
+}
+
+// Misspelt keys, bad anchors and stiffness, the slack given twice, belt settings the type does
+// not have.
+TEST(SimConfig, RestraintErrors) {
+  const ErrorCase cases[] = {
+      {"pulse: far25-562-test2\nrestraint:\n  type: lap\n  lap: { anchr_in: [0, -12] }\n",
+       "run.yaml:4: unknown key 'anchr_in' in restraint lap (did you mean 'anchor_in'?)"},
+      {"pulse: far25-562-test2\nrestraint:\n  type: lap\n  lap: { anchor_in: [1, 2, 3] }\n",
+       "run.yaml:4: restraint lap anchor_in must be a list of two numbers [x, z]"},
+      {"pulse: far25-562-test2\nrestraint:\n  type: lap\n  lap: { anchor_in: -12 }\n",
+       "run.yaml:4: restraint lap anchor_in must be a list of two numbers"},
+      {"pulse: far25-562-test2\nrestraint:\n  type: lap\n  lap:\n    anchor_in: [-1, 150]\n",
+       "run.yaml:5: restraint lap anchor_in z must be from -100 to 100, got 150"},
+      {"pulse: far25-562-test2\nrestraint:\n  type: lap\n  lap: { anchor_in: [x, -12] }\n",
+       "run.yaml:4: restraint lap anchor_in is not a finite number: 'x'"},
+      {"pulse: far25-562-test2\nrestraint:\n  type: lap\n  lap: { stiffness_lb_in: -5 }\n",
+       "run.yaml:4: restraint lap stiffness_lb_in must be greater than 0, got -5"},
+      {"pulse: far25-562-test2\nbelt_slack_in: 1\nrestraint: { type: lap, slack_in: 2 }\n",
+       "run.yaml:3: the belt slack is given twice (belt_slack_in on line 2, restraint slack_in on "
+       "line 3); give one"},
+      {"pulse: far25-562-test2\nrestraint:\n  type: lap\n  slack_in: 2\nbelt_slack_in: 1\n",
+       "run.yaml:5: the belt slack is given twice"},
+      {"pulse: far25-562-test2\nrestraint:\n  type: lap\n  shoulder: { stiffness_lb_in: 800 }\n",
+       "run.yaml:4: restraint shoulder needs type lap-shoulder (the type is lap)"},
+      {"pulse: far25-562-test2\nrestraint:\n  type: none\n  lap: { stiffness_lb_in: 800 }\n",
+       "run.yaml:4: restraint lap does not apply to type none"},
+      {"pulse: far25-562-test2\nrestraint:\n  slack_in: 1\n", "run.yaml:3: restraint needs a type"},
+      {"pulse: far25-562-test2\nrestraint: { type: lap-sholder }\n",
+       "run.yaml:2: restraint type must be one of none, lap, lap-shoulder, got 'lap-sholder' (did "
+       "you mean 'lap-shoulder'?)"},
   };
   for (const ErrorCase& c : cases) EXPECT_THAT(ErrorOf(c.text), HasSubstr(c.message)) << c.text;
 }
