@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <map>
 #include <optional>
@@ -21,6 +22,7 @@ using namespace dynamics;
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr double kLbPerIn = kPoundForce / kInch;
 constexpr double kLbPerIn3 = kPoundForce / (kInch * kInch * kInch);
+constexpr double kInLb = kPoundForce * kInch;  // N·m
 
 int Line(const YAML::Node& node) { return node.Mark().line + 1; }
 
@@ -221,6 +223,144 @@ void ReadSeat(const ConfigReader& r, const YAML::Node& node, SimulationConfig* c
             });
 }
 
+// The occupant's segments and joints by segment name; a plural side-less name (thighs,
+// lower_legs, upper_arms, forearms) sets both sides and is applied before the one-side names,
+// whatever the order in the file, so `right_thigh` refines `thighs`.
+class OccupantReader {
+ public:
+  OccupantReader(const ConfigReader& r, SimulationConfig* c) : r_(r), c_(*c) {
+    // The both-sides names first: a side-less slip ("thigh") suggests "thighs".
+    names_.assign(kBoth.begin(), kBoth.end());
+    for (const SegmentData& s : c_.occupant) names_.push_back(s.name);
+  }
+
+  void Read(const YAML::Node& node) {
+    r_.ForEach(node, "occupant", {"segments", "joints"},
+               [&](const std::string& key, const YAML::Node& v) {
+                 if (key == "segments") ReadSegments(v);
+                 if (key == "joints") ReadJoints(v);
+               });
+  }
+
+ private:
+  static constexpr std::array<std::string_view, 4> kBoth = {"thighs", "lower_legs", "upper_arms",
+                                                            "forearms"};
+
+  struct Entry {
+    std::string name;
+    YAML::Node key, value;
+  };
+  // The entries of a by-name map, both-sides names first.
+  std::vector<Entry> Entries(const YAML::Node& node, const std::string& where) const {
+    std::vector<Entry> both, one;
+    r_.ForEach(node, where, names_, [&](const std::string& key, const YAML::Node& v) {
+      YAML::Node key_node;
+      for (const auto& entry : node)
+        if (entry.first.Scalar() == key) key_node = entry.first;
+      (IsOneOf(key, kBoth) ? both : one).push_back({key, key_node, v});
+    });
+    both.insert(both.end(), one.begin(), one.end());
+    return both;
+  }
+
+  std::vector<SegmentData*> Targets(const std::string& name) {
+    std::vector<std::string> names = {name};
+    if (IsOneOf(name, kBoth)) {
+      const std::string singular = name.substr(0, name.size() - 1);
+      names = {"right_" + singular, "left_" + singular};
+    }
+    std::vector<SegmentData*> out;
+    for (const std::string& n : names)
+      for (SegmentData& s : c_.occupant)
+        if (s.name == n) out.push_back(&s);
+    return out;
+  }
+
+  void ReadSegments(const YAML::Node& node) {
+    for (const auto& [name, key_node, v] : Entries(node, "occupant segments")) {
+      const std::string where = "occupant segment " + name;
+      r_.ForEach(v, where, {"weight_lb", "Iyy_lb_s2_in"},
+                 [&](const std::string& key, const YAML::Node& n) {
+                   const double x = r_.Positive(n, where + " " + key);
+                   for (SegmentData* s : Targets(name)) {
+                     if (key == "weight_lb") s->mass = x * kPoundMass;
+                     if (key == "Iyy_lb_s2_in") s->inertia(1, 1) = x * kSlugInch2;
+                   }
+                 });
+    }
+  }
+
+  // The relative pitch of a joint in the seated posture (rad).
+  double SeatedAngle(const SegmentData& s) const {
+    return c_.posture.pitch.at(s.name) - c_.posture.pitch.at(s.parent);
+  }
+
+  void ReadJoints(const YAML::Node& node) {
+    for (const auto& [name, key_node, v] : Entries(node, "occupant joints")) {
+      const std::string where = "occupant joint " + name;
+      const std::vector<SegmentData*> targets = Targets(name);
+      if (targets.front()->parent.empty())
+        r_.Fail(key_node, name +
+                              " has no joint (a joint is named by its child segment: "
+                              "upper_torso is the lumbar joint)");
+      bool has_range = false, has_range_quadratic = false;
+      r_.ForEach(v, where,
+                 {"linear_in_lb_deg", "quadratic_in_lb_deg2", "stop_deg", "viscous_in_lb_s_deg",
+                  "dissipation", "range_deg", "range_quadratic_in_lb_deg2"},
+                 [&](const std::string& key, const YAML::Node& n) {
+                   const std::string k = where + " " + key;
+                   if (key == "range_deg") {
+                     has_range = true;
+                     r_.Pair(n, k, "[low, high] (deg)");
+                     const double low = r_.Within(n[0], k + " low", -180, 180);
+                     const double high = r_.Within(n[1], k + " high", -180, 180);
+                     if (!(low < high))
+                       r_.Fail(n, k + " low must be below high, got [" + n[0].Scalar() + ", " +
+                                      n[1].Scalar() + "]");
+                     for (SegmentData* s : targets) {
+                       const double seated = SeatedAngle(*s) / kDeg;
+                       if (seated < low || seated > high) {
+                         char buffer[32];
+                         std::snprintf(buffer, sizeof buffer, "%.1f", seated);
+                         r_.Fail(n, k + " must contain the seated posture's angle of " + s->name +
+                                        " (" + buffer + " deg)");
+                       }
+                       s->joint.limit_low = low * kDeg;
+                       s->joint.limit_high = high * kDeg;
+                     }
+                     return;
+                   }
+                   double x = 0;
+                   if (key == "stop_deg") x = r_.Within(n, k, 0, 180) * kDeg;
+                   if (key == "dissipation") x = r_.Within(n, k, 0, 1);
+                   if (key == "linear_in_lb_deg" || key == "viscous_in_lb_s_deg")
+                     x = r_.NonNegative(n, k) * kInLb / kDeg;
+                   if (key == "quadratic_in_lb_deg2" || key == "range_quadratic_in_lb_deg2")
+                     x = r_.NonNegative(n, k) * kInLb / (kDeg * kDeg);
+                   if (key == "range_quadratic_in_lb_deg2") has_range_quadratic = true;
+                   for (SegmentData* s : targets) {
+                     JointResistance& j = s->joint;
+                     if (key == "linear_in_lb_deg") j.linear = x;
+                     if (key == "quadratic_in_lb_deg2") j.quadratic = x;
+                     if (key == "stop_deg") j.stop = x;
+                     if (key == "viscous_in_lb_s_deg") j.viscous = x;
+                     if (key == "dissipation") j.dissipation = x;
+                     if (key == "range_quadratic_in_lb_deg2") j.limit_quadratic = x;
+                   }
+                 });
+      if (has_range && !has_range_quadratic)
+        for (SegmentData* s : targets)
+          if (s->joint.limit_quadratic == 0)
+            r_.Fail(v, where + " range_deg needs range_quadratic_in_lb_deg2 (" + s->name +
+                           " has no anatomical stop by default)");
+    }
+  }
+
+  const ConfigReader& r_;
+  SimulationConfig& c_;
+  std::vector<std::string_view> names_;
+};
+
 // A measured or designed pulse: a channel CSV (io/channels_csv.hpp) beside the config with a
 // time column and one acceleration channel, deceleration positive (e.g. time_ms,decel_g).
 Pulse TablePulse(const ConfigReader& r, const YAML::Node& node, const std::string& config) {
@@ -264,7 +404,7 @@ SimConfigFile ParseSimConfig(const std::string& text, const std::string& name) {
   r.ForEach(
       root, "the simulation config",
       {"pulse", "initial_speed_ft_s", "pitch_deg", "duration_ms", "step_ms", "output_ms",
-       "settle_ms", "restraint", "belt_slack_in", "ahead", "seat"},
+       "settle_ms", "restraint", "belt_slack_in", "ahead", "seat", "occupant"},
       [&](const std::string& key, const YAML::Node& v) {
         if (key == "pulse") {
           has_pulse = true;
@@ -318,6 +458,7 @@ SimConfigFile ParseSimConfig(const std::string& text, const std::string& name) {
         }
         if (key == "restraint") ReadRestraint(r, v, &c, &map_slack);
         if (key == "seat") ReadSeat(r, v, &c);
+        if (key == "occupant") OccupantReader(r, &c).Read(v);
         if (key == "ahead") {
           r.ForEach(
               v, "ahead", {"kind", "row_pitch_in", "contact"},

@@ -126,6 +126,55 @@ TEST(SimConfig, RestraintScalarOrMap) {
   EXPECT_EQ(none.config.restraint, Restraint::kNone);
 }
 
+TEST(SimConfig, OccupantSegmentsAndJoints) {
+  const SimulationConfig defaults;
+  const SimConfigFile f = ParseSimConfig(
+      "pulse: far25-562-test2\n"
+      "occupant:\n"
+      "  segments:\n"
+      "    right_thigh: { Iyy_lb_s2_in: 1.5 }\n"  // refines thighs whatever the order
+      "    head: { weight_lb: 10, Iyy_lb_s2_in: 0.25 }\n"
+      "    thighs: { weight_lb: 22 }\n"
+      "  joints:\n"
+      "    head: { linear_in_lb_deg: 5, quadratic_in_lb_deg2: 6, viscous_in_lb_s_deg: 0.2,\n"
+      "            dissipation: 0.5 }\n"
+      "    lower_legs: { range_deg: [-140, -10] }\n"
+      "    right_lower_leg: { stop_deg: 50 }\n"
+      "    upper_arms: { range_deg: [-60, 170], range_quadratic_in_lb_deg2: 50 }\n",
+      "run.yaml");
+  auto segment = [&](const SimulationConfig& c, const std::string& name) -> const SegmentData& {
+    for (const SegmentData& s : c.occupant)
+      if (s.name == name) return s;
+    ADD_FAILURE() << name;
+    return c.occupant.front();
+  };
+  const SimulationConfig& c = f.config;
+  ASSERT_EQ(c.occupant.size(), 12u);
+  const SegmentData& head = segment(c, "head");
+  EXPECT_NEAR(head.mass, 4.5359237, 1e-12);              // kg
+  EXPECT_NEAR(head.inertia(1, 1), 0.0282462073, 1e-10);  // kg·m²
+  EXPECT_NEAR(head.inertia(0, 0), segment(defaults, "head").inertia(0, 0), 1e-15);
+  EXPECT_NEAR(head.joint.linear, 32.367769, 1e-5);       // N·m/rad
+  EXPECT_NEAR(head.joint.quadratic, 2225.443885, 1e-5);  // N·m/rad²
+  EXPECT_NEAR(head.joint.viscous, 1.294711, 1e-5);       // N·m·s/rad
+  EXPECT_NEAR(head.joint.dissipation, 0.5, 1e-12);
+  EXPECT_NEAR(head.joint.stop, segment(defaults, "head").joint.stop, 1e-12);
+  for (const char* side : {"right_", "left_"}) {
+    const std::string s = side;
+    EXPECT_NEAR(segment(c, s + "thigh").mass, 9.97903214, 1e-10) << s;
+    EXPECT_NEAR(segment(c, s + "lower_leg").joint.limit_low, -2.443460953, 1e-9) << s;
+    EXPECT_NEAR(segment(c, s + "lower_leg").joint.limit_high, -0.174532925, 1e-9) << s;
+    EXPECT_NEAR(segment(c, s + "upper_arm").joint.limit_quadratic, 18545.365709, 1e-5) << s;
+  }
+  EXPECT_NEAR(segment(c, "right_thigh").inertia(1, 1), 0.1694772435, 1e-10);
+  EXPECT_NEAR(segment(c, "left_thigh").inertia(1, 1), segment(defaults, "left_thigh").inertia(1, 1),
+              1e-15);
+  EXPECT_NEAR(segment(c, "right_lower_leg").joint.stop, 0.872664626, 1e-9);
+  EXPECT_NEAR(segment(c, "left_lower_leg").joint.stop,
+              segment(defaults, "left_lower_leg").joint.stop, 1e-12);
+  EXPECT_NEAR(segment(c, "neck").mass, segment(defaults, "neck").mass, 1e-15);
+}
+
 std::string ErrorOf(const std::string& text) {
   try {
     ParseSimConfig(text, "run.yaml");
@@ -222,6 +271,33 @@ TEST(SimConfig, RestraintErrors) {
       {"pulse: far25-562-test2\nrestraint: { type: lap-sholder }\n",
        "run.yaml:2: restraint type must be one of none, lap, lap-shoulder, got 'lap-sholder' (did "
        "you mean 'lap-shoulder'?)"},
+  };
+  for (const ErrorCase& c : cases) EXPECT_THAT(ErrorOf(c.text), HasSubstr(c.message)) << c.text;
+}
+
+// Unknown segment names, impossible values, joint ranges.
+TEST(SimConfig, OccupantErrors) {
+  const ErrorCase cases[] = {
+      {"pulse: far25-562-test2\noccupant:\n  segments:\n    right_thig: { weight_lb: 20 }\n",
+       "run.yaml:4: unknown key 'right_thig' in occupant segments (did you mean 'right_thigh'?)"},
+      {"pulse: far25-562-test2\noccupant:\n  joints:\n    thigh: { stop_deg: 60 }\n",
+       "run.yaml:4: unknown key 'thigh' in occupant joints (did you mean 'thighs'?)"},
+      {"pulse: far25-562-test2\noccupant:\n  joints:\n    lower_torso: { stop_deg: 60 }\n",
+       "run.yaml:4: lower_torso has no joint"},
+      {"pulse: far25-562-test2\noccupant:\n  segments:\n    head: { weight_lb: 0 }\n",
+       "run.yaml:4: occupant segment head weight_lb must be greater than 0, got 0"},
+      {"pulse: far25-562-test2\noccupant:\n  joints:\n    neck: { dissipation: 1.5 }\n",
+       "run.yaml:4: occupant joint neck dissipation must be from 0 to 1, got 1.5"},
+      {"pulse: far25-562-test2\noccupant:\n  joints:\n    head: { range_deg: [20, -10] }\n",
+       "run.yaml:4: occupant joint head range_deg low must be below high, got [20, -10]"},
+      {"pulse: far25-562-test2\noccupant:\n  joints:\n    head: { range_deg: [10, 10] }\n",
+       "run.yaml:4: occupant joint head range_deg low must be below high"},
+      {"pulse: far25-562-test2\noccupant:\n  joints:\n    lower_legs: { range_deg: [-50, 0] }\n",
+       "run.yaml:4: occupant joint lower_legs range_deg must contain the seated posture's angle "
+       "of right_lower_leg (-81.5 deg)"},
+      {"pulse: far25-562-test2\noccupant:\n  joints:\n    upper_arms:\n"
+       "      range_deg: [-60, 170]\n",
+       "run.yaml:5: occupant joint upper_arms range_deg needs range_quadratic_in_lb_deg2"},
   };
   for (const ErrorCase& c : cases) EXPECT_THAT(ErrorOf(c.text), HasSubstr(c.message)) << c.text;
 }
