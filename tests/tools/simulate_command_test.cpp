@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -69,6 +70,39 @@ TEST(CliSimulate, WritesARunThatReadsBackAndRenders) {
   ASSERT_EQ(s.code, 0) << s.err;
   const Image image = ReadPng(still);
   EXPECT_LT(test::CountColor(image, 255, 255, 255), image.width * image.height * 9 / 10);
+}
+
+// The number after `"key": ` in a summary.json.
+double JsonNumber(const std::string& json, const std::string& key) {
+  const std::size_t at = json.find("\"" + key + "\": ");
+  if (at == std::string::npos) {
+    ADD_FAILURE() << "no " << key;
+    return 0;
+  }
+  return std::strtod(json.c_str() + at + key.size() + 4, nullptr);
+}
+
+TEST(CliSimulate, AHeavierHeadStrikesTheBulkheadWithLessDeceleration) {
+  // A short run into a near bulkhead: the same padding decelerates a heavier head less (for a
+  // spring alone the peak is v √(k / m)).
+  const auto dir = test::ScratchDir("cli_simulate_head");
+  auto run = [&](const std::string& name, double head_weight_lb) {
+    const fs::path config =
+        test::WriteFile(dir, name + ".yaml",
+                        "pulse: far25-562-test2\nduration_ms: 120\nsettle_ms: 100\nrestraint: lap\n"
+                        "ahead: { kind: bulkhead, row_pitch_in: 20 }\n"
+                        "occupant:\n  segments:\n    head: { weight_lb: " +
+                            std::to_string(head_weight_lb) + " }\n");
+    const Result r = Cli({"simulate", config.string(), "-o", (dir / name).string(), "--quiet"});
+    EXPECT_EQ(r.code, 0) << r.err;
+    return Slurp(dir / name / "summary.json");
+  };
+  const std::string base = run("base", 9.29), heavy = run("heavy", 2 * 9.29);
+  for (const std::string* s : {&base, &heavy})
+    EXPECT_THAT(*s, HasSubstr("\"head_strike\": {\"with\": \"bulkhead\""));
+  EXPECT_LT(JsonNumber(heavy, "head_g"), JsonNumber(base, "head_g"));
+  EXPECT_LT(JsonNumber(heavy, "hic"), JsonNumber(base, "hic"));
+  EXPECT_GT(JsonNumber(base, "hic"), 100);
 }
 
 TEST(CliSimulate, ConfigErrorsNameFileAndLine) {
