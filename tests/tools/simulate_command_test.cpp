@@ -105,6 +105,19 @@ TEST(CliSimulate, AHeavierHeadStrikesTheBulkheadWithLessDeceleration) {
   EXPECT_GT(JsonNumber(base, "hic"), 100);
 }
 
+TEST(CliSimulate, AStrikeAtTheRecordsEndKeepsTheFarHicInsideTheRecord) {
+  // With this model the head reaches the bulkhead 0.1 ms before the run ends: the FAR HIC
+  // interval (strike to at least 0.2 ms later) ran past the record and the command failed.
+  const auto dir = test::ScratchDir("cli_simulate_late_strike");
+  const fs::path config =
+      test::WriteFile(dir, "late.yaml",
+                      "pulse: far25-562-test2\nduration_ms: 120\nsettle_ms: 100\nrestraint: lap\n"
+                      "ahead: { kind: bulkhead, row_pitch_in: 25 }\n");
+  const Result r = Cli({"simulate", config.string(), "-o", (dir / "run").string(), "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(Slurp(dir / "run" / "summary.json"), HasSubstr("\"head_strike\": {"));
+}
+
 TEST(CliSimulate, ConfigErrorsNameFileAndLine) {
   const auto dir = test::ScratchDir("cli_simulate_errors");
   const fs::path config =

@@ -126,7 +126,9 @@ dynamics::RunResult WriteRun(const dynamics::SimulationConfig& config, const std
   injury::FarMeasures far;
   // FAR: HIC over the head contact when there is one, else over the whole record.
   if (r.head_strike) {
-    const double t0 = r.head_strike_time, t1 = std::max(r.head_contact_end, t0 + 2e-4);
+    // A strike in the record's last samples: the interval stops at the record's end.
+    const double t1 = std::min(std::max(r.head_contact_end, r.head_strike_time + 2e-4), t.back());
+    const double t0 = std::min(r.head_strike_time, t1 - 2e-4);
     far.hic = injury::Hic(t, head, injury::HicOptions{injury::kUnlimitedWindow, t0, t1}).hic;
   } else {
     far.hic = injury::Hic(t, head, injury::HicOptions{injury::kUnlimitedWindow, {}, {}}).hic;
