@@ -2,7 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <map>
 #include <optional>
@@ -18,6 +20,9 @@ namespace {
 using namespace dynamics;
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kLbPerIn = kPoundForce / kInch;
+constexpr double kLbPerIn3 = kPoundForce / (kInch * kInch * kInch);
+constexpr double kInLb = kPoundForce * kInch;  // N·m
 
 int Line(const YAML::Node& node) { return node.Mark().line + 1; }
 
@@ -78,6 +83,13 @@ class ConfigReader {
            key + " must be from " + Format(lo) + " to " + Format(hi) + ", got " + node.Scalar());
     return v;
   }
+  // A two-number list such as [x, z]; `form` names its elements for the message.
+  std::array<double, 2> Pair(const YAML::Node& node, const std::string& key,
+                             const std::string& form) const {
+    if (!node.IsSequence() || node.size() != 2)
+      Fail(node, key + " must be a list of two numbers " + form);
+    return {Number(node[0], key), Number(node[1], key)};
+  }
   std::string Choice(const YAML::Node& node, const std::string& key,
                      const std::vector<std::string_view>& list) const {
     if (!node.IsScalar()) Fail(node, key + " must be a text value");
@@ -94,17 +106,25 @@ class ConfigReader {
   std::string name_;
 };
 
-CushionConfig ReadContact(const ConfigReader& r, const YAML::Node& node, CushionConfig c) {
+// A contact law and its damping; keys not given keep those of `c` (the default) while the law
+// stays of the default's kind; a change of kind starts the law afresh (and needs its constants).
+// Sphere contacts between segments have no friction: `friction` is refused for them.
+CushionConfig ReadContact(const ConfigReader& r, const YAML::Node& node, const std::string& where,
+                          CushionConfig c, bool has_friction = true) {
   std::string law = "polynomial";
   if (node.IsMap() && node["law"])
-    law = r.Choice(node["law"], "law", {"polynomial", "exponential"});
+    law = r.Choice(node["law"], where + " law", {"polynomial", "exponential"});
   const bool exponential = law == "exponential";
+  const ForceLaw::Kind kind =
+      exponential ? ForceLaw::Kind::kExponential : ForceLaw::Kind::kPolynomial;
+  const bool same_kind = kind == c.law.kind;
   ForceLaw f;
-  f.kind = exponential ? ForceLaw::Kind::kExponential : ForceLaw::Kind::kPolynomial;
+  if (same_kind) f = c.law;
+  f.kind = kind;
   Damping d = c.damping;
-  if (exponential) d.hysteresis = 0;
+  if (exponential && !same_kind) d.hysteresis = 0;
   bool has_a = false, has_b = false, has_k1 = false;
-  r.ForEach(node, "contact",
+  r.ForEach(node, where,
             {"law", "A_lb", "B_per_in", "C0_lb_s_in", "k1_lb_in", "k3_lb_in3", "restitution",
              "c_lb_s_in", "friction"},
             [&](const std::string& key, const YAML::Node& v) {
@@ -112,6 +132,9 @@ CushionConfig ReadContact(const ConfigReader& r, const YAML::Node& node, Cushion
               const bool poly_key = key == "k1_lb_in" || key == "k3_lb_in3" || key == "c_lb_s_in";
               if ((exp_key && !exponential) || (poly_key && exponential))
                 r.Fail(v, key + " does not apply to the " + law + " law");
+              if (key == "friction" && !has_friction)
+                r.Fail(v, "friction does not apply to " + where +
+                              " (a contact between segments has no friction)");
               if (key == "A_lb") f.A = r.Positive(v, key) * kPoundForce, has_a = true;
               if (key == "B_per_in") f.B = r.Positive(v, key) / kInch, has_b = true;
               if (key == "C0_lb_s_in") d.viscous = r.NonNegative(v, key) * kPoundForce / kInch;
@@ -125,16 +148,218 @@ CushionConfig ReadContact(const ConfigReader& r, const YAML::Node& node, Cushion
               }
               if (key == "friction") c.friction = r.Within(v, key, 0, 2);
             });
-  if (exponential && (!has_a || !has_b))
+  if (exponential && !same_kind && (!has_a || !has_b))
     r.Fail(node, "the exponential law needs A_lb and B_per_in");
-  if (!exponential && !has_k1) {
-    f.k1 = c.law.k1;
-    if (f.k3 == 0) f.k3 = c.law.k3;
-  }
+  if (!exponential && !same_kind && !has_k1) r.Fail(node, "the polynomial law needs k1_lb_in");
   c.law = f;
   c.damping = d;
   return c;
 }
+
+Restraint RestraintType(const ConfigReader& r, const YAML::Node& node, const std::string& key) {
+  const std::string s = r.Choice(node, key, {"none", "lap", "lap-shoulder"});
+  return s == "none" ? Restraint::kNone : s == "lap" ? Restraint::kLap : Restraint::kLapShoulder;
+}
+
+// One strap: its anchor (sled frame, inches) and its polynomial law.
+void ReadBelt(const ConfigReader& r, const YAML::Node& node, const std::string& where,
+              Eigen::Vector2d* anchor, ForceLaw* law) {
+  r.ForEach(node, where, {"anchor_in", "stiffness_lb_in", "k3_lb_in3"},
+            [&](const std::string& key, const YAML::Node& v) {
+              const std::string name = where + " " + key;
+              if (key == "anchor_in") {
+                r.Pair(v, name, "[x, z] (inches, x forward, z down)");
+                *anchor = Eigen::Vector2d(r.Within(v[0], name + " x", -100, 100),
+                                          r.Within(v[1], name + " z", -100, 100)) *
+                          kInch;
+              }
+              if (key == "stiffness_lb_in") law->k1 = r.Positive(v, name) * kLbPerIn;
+              if (key == "k3_lb_in3") law->k3 = r.NonNegative(v, name) * kLbPerIn3;
+            });
+  law->kind = ForceLaw::Kind::kPolynomial;
+}
+
+// `restraint: lap` or a map of the belt settings; `*slack` is set to the slack_in node if given.
+void ReadRestraint(const ConfigReader& r, const YAML::Node& node, SimulationConfig* c,
+                   std::optional<YAML::Node>* slack) {
+  if (node.IsScalar()) {
+    c->restraint = RestraintType(r, node, "restraint");
+    return;
+  }
+  if (!node.IsMap()) r.Fail(node, "restraint must be none, lap, lap-shoulder or a map with a type");
+  if (!node["type"]) r.Fail(node, "restraint needs a type (none, lap or lap-shoulder)");
+  c->restraint = RestraintType(r, node["type"], "restraint type");
+  r.ForEach(node, "restraint", {"type", "slack_in", "lap", "shoulder", "restitution", "c_lb_s_in"},
+            [&](const std::string& key, const YAML::Node& v) {
+              if (key == "type") return;
+              if (c->restraint == Restraint::kNone)
+                r.Fail(v, "restraint " + key + " does not apply to type none (no belt)");
+              if (key == "shoulder" && c->restraint != Restraint::kLapShoulder)
+                r.Fail(v, "restraint shoulder needs type lap-shoulder (the type is lap)");
+              if (key == "slack_in") {
+                c->belt_slack = r.Within(v, "restraint slack_in", 0, 12) * kInch;
+                slack->emplace(v);
+              }
+              if (key == "lap") ReadBelt(r, v, "restraint lap", &c->lap_anchor, &c->lap_law);
+              if (key == "shoulder")
+                ReadBelt(r, v, "restraint shoulder", &c->shoulder_anchor, &c->shoulder_law);
+              if (key == "restitution") {
+                const double e = r.Within(v, "restraint restitution", 0, 1);
+                c->belt_damping.hysteresis = 1 - e * e;
+              }
+              if (key == "c_lb_s_in")
+                c->belt_damping.viscous = r.NonNegative(v, "restraint c_lb_s_in") * kLbPerIn;
+            });
+}
+
+void ReadSeat(const ConfigReader& r, const YAML::Node& node, SimulationConfig* c) {
+  r.ForEach(node, "seat", {"pan", "back", "floor", "knees"},
+            [&](const std::string& key, const YAML::Node& v) {
+              if (key == "pan") c->pan = ReadContact(r, v, "seat pan", c->pan);
+              if (key == "back") c->back = ReadContact(r, v, "seat back", c->back);
+              if (key == "floor") c->floor = ReadContact(r, v, "seat floor", c->floor);
+              if (key == "knees")
+                c->knee_contact = ReadContact(r, v, "seat knees", c->knee_contact, false);
+            });
+}
+
+// The occupant's segments and joints by segment name; a plural side-less name (thighs,
+// lower_legs, upper_arms, forearms) sets both sides and is applied before the one-side names,
+// whatever the order in the file, so `right_thigh` refines `thighs`.
+class OccupantReader {
+ public:
+  OccupantReader(const ConfigReader& r, SimulationConfig* c) : r_(r), c_(*c) {
+    // The both-sides names first: a side-less slip ("thigh") suggests "thighs".
+    names_.assign(kBoth.begin(), kBoth.end());
+    for (const SegmentData& s : c_.occupant) names_.push_back(s.name);
+  }
+
+  void Read(const YAML::Node& node) {
+    r_.ForEach(node, "occupant", {"segments", "joints"},
+               [&](const std::string& key, const YAML::Node& v) {
+                 if (key == "segments") ReadSegments(v);
+                 if (key == "joints") ReadJoints(v);
+               });
+  }
+
+ private:
+  static constexpr std::array<std::string_view, 4> kBoth = {"thighs", "lower_legs", "upper_arms",
+                                                            "forearms"};
+
+  struct Entry {
+    std::string name;
+    YAML::Node key, value;
+  };
+  // The entries of a by-name map, both-sides names first.
+  std::vector<Entry> Entries(const YAML::Node& node, const std::string& where) const {
+    std::vector<Entry> both, one;
+    r_.ForEach(node, where, names_, [&](const std::string& key, const YAML::Node& v) {
+      YAML::Node key_node;
+      for (const auto& entry : node)
+        if (entry.first.Scalar() == key) key_node = entry.first;
+      (IsOneOf(key, kBoth) ? both : one).push_back({key, key_node, v});
+    });
+    both.insert(both.end(), one.begin(), one.end());
+    return both;
+  }
+
+  std::vector<SegmentData*> Targets(const std::string& name) {
+    std::vector<std::string> names = {name};
+    if (IsOneOf(name, kBoth)) {
+      const std::string singular = name.substr(0, name.size() - 1);
+      names = {"right_" + singular, "left_" + singular};
+    }
+    std::vector<SegmentData*> out;
+    for (const std::string& n : names)
+      for (SegmentData& s : c_.occupant)
+        if (s.name == n) out.push_back(&s);
+    return out;
+  }
+
+  void ReadSegments(const YAML::Node& node) {
+    for (const auto& [name, key_node, v] : Entries(node, "occupant segments")) {
+      const std::string where = "occupant segment " + name;
+      r_.ForEach(v, where, {"weight_lb", "Iyy_lb_s2_in"},
+                 [&](const std::string& key, const YAML::Node& n) {
+                   const double x = r_.Positive(n, where + " " + key);
+                   for (SegmentData* s : Targets(name)) {
+                     if (key == "weight_lb") s->mass = x * kPoundMass;
+                     if (key == "Iyy_lb_s2_in") s->inertia(1, 1) = x * kSlugInch2;
+                   }
+                 });
+    }
+  }
+
+  // The relative pitch of a joint in the seated posture (rad).
+  double SeatedAngle(const SegmentData& s) const {
+    return c_.posture.pitch.at(s.name) - c_.posture.pitch.at(s.parent);
+  }
+
+  void ReadJoints(const YAML::Node& node) {
+    for (const auto& [name, key_node, v] : Entries(node, "occupant joints")) {
+      const std::string where = "occupant joint " + name;
+      const std::vector<SegmentData*> targets = Targets(name);
+      if (targets.front()->parent.empty())
+        r_.Fail(key_node, name +
+                              " has no joint (a joint is named by its child segment: "
+                              "upper_torso is the lumbar joint)");
+      bool has_range = false, has_range_quadratic = false;
+      r_.ForEach(v, where,
+                 {"linear_in_lb_deg", "quadratic_in_lb_deg2", "stop_deg", "viscous_in_lb_s_deg",
+                  "dissipation", "range_deg", "range_quadratic_in_lb_deg2"},
+                 [&](const std::string& key, const YAML::Node& n) {
+                   const std::string k = where + " " + key;
+                   if (key == "range_deg") {
+                     has_range = true;
+                     r_.Pair(n, k, "[low, high] (deg)");
+                     const double low = r_.Within(n[0], k + " low", -180, 180);
+                     const double high = r_.Within(n[1], k + " high", -180, 180);
+                     if (!(low < high))
+                       r_.Fail(n, k + " low must be below high, got [" + n[0].Scalar() + ", " +
+                                      n[1].Scalar() + "]");
+                     for (SegmentData* s : targets) {
+                       const double seated = SeatedAngle(*s) / kDeg;
+                       if (seated < low || seated > high) {
+                         char buffer[32];
+                         std::snprintf(buffer, sizeof buffer, "%.1f", seated);
+                         r_.Fail(n, k + " must contain the seated posture's angle of " + s->name +
+                                        " (" + buffer + " deg)");
+                       }
+                       s->joint.limit_low = low * kDeg;
+                       s->joint.limit_high = high * kDeg;
+                     }
+                     return;
+                   }
+                   double x = 0;
+                   if (key == "stop_deg") x = r_.Within(n, k, 0, 180) * kDeg;
+                   if (key == "dissipation") x = r_.Within(n, k, 0, 1);
+                   if (key == "linear_in_lb_deg" || key == "viscous_in_lb_s_deg")
+                     x = r_.NonNegative(n, k) * kInLb / kDeg;
+                   if (key == "quadratic_in_lb_deg2" || key == "range_quadratic_in_lb_deg2")
+                     x = r_.NonNegative(n, k) * kInLb / (kDeg * kDeg);
+                   if (key == "range_quadratic_in_lb_deg2") has_range_quadratic = true;
+                   for (SegmentData* s : targets) {
+                     JointResistance& j = s->joint;
+                     if (key == "linear_in_lb_deg") j.linear = x;
+                     if (key == "quadratic_in_lb_deg2") j.quadratic = x;
+                     if (key == "stop_deg") j.stop = x;
+                     if (key == "viscous_in_lb_s_deg") j.viscous = x;
+                     if (key == "dissipation") j.dissipation = x;
+                     if (key == "range_quadratic_in_lb_deg2") j.limit_quadratic = x;
+                   }
+                 });
+      if (has_range && !has_range_quadratic)
+        for (SegmentData* s : targets)
+          if (s->joint.limit_quadratic == 0)
+            r_.Fail(v, where + " range_deg needs range_quadratic_in_lb_deg2 (" + s->name +
+                           " has no anatomical stop by default)");
+    }
+  }
+
+  const ConfigReader& r_;
+  SimulationConfig& c_;
+  std::vector<std::string_view> names_;
+};
 
 // A measured or designed pulse: a channel CSV (io/channels_csv.hpp) beside the config with a
 // time column and one acceleration channel, deceleration positive (e.g. time_ms,decel_g).
@@ -175,10 +400,11 @@ SimConfigFile ParseSimConfig(const std::string& text, const std::string& name) {
   std::optional<double> speed, pitch;
   const NamedPulse* row = nullptr;
   bool has_pulse = false;
+  std::optional<YAML::Node> top_slack, map_slack;
   r.ForEach(
       root, "the simulation config",
       {"pulse", "initial_speed_ft_s", "pitch_deg", "duration_ms", "step_ms", "output_ms",
-       "settle_ms", "restraint", "belt_slack_in", "ahead"},
+       "settle_ms", "restraint", "belt_slack_in", "ahead", "seat", "occupant"},
       [&](const std::string& key, const YAML::Node& v) {
         if (key == "pulse") {
           has_pulse = true;
@@ -226,13 +452,13 @@ SimConfigFile ParseSimConfig(const std::string& text, const std::string& name) {
         if (key == "step_ms") c.step = r.Within(v, key, 0.001, 1) / 1000;
         if (key == "output_ms") c.output_interval = r.Within(v, key, 0.1, 100) / 1000;
         if (key == "settle_ms") c.settle = r.Within(v, key, 0, 2000) / 1000;
-        if (key == "belt_slack_in") c.belt_slack = r.Within(v, key, 0, 12) * kInch;
-        if (key == "restraint") {
-          const std::string s = r.Choice(v, key, {"none", "lap", "lap-shoulder"});
-          c.restraint = s == "none"  ? Restraint::kNone
-                        : s == "lap" ? Restraint::kLap
-                                     : Restraint::kLapShoulder;
+        if (key == "belt_slack_in") {
+          c.belt_slack = r.Within(v, key, 0, 12) * kInch;
+          top_slack.emplace(v);
         }
+        if (key == "restraint") ReadRestraint(r, v, &c, &map_slack);
+        if (key == "seat") ReadSeat(r, v, &c);
+        if (key == "occupant") OccupantReader(r, &c).Read(v);
         if (key == "ahead") {
           r.ForEach(
               v, "ahead", {"kind", "row_pitch_in", "contact"},
@@ -244,10 +470,18 @@ SimConfigFile ParseSimConfig(const std::string& text, const std::string& name) {
                                           : FrontKind::kBulkhead;
                 }
                 if (k == "row_pitch_in") c.row_pitch = r.Within(n, k, 20, 80) * kInch;
-                if (k == "contact") c.front_contact = ReadContact(r, n, c.front_contact);
+                if (k == "contact")
+                  c.front_contact = ReadContact(r, n, "ahead contact", c.front_contact);
               });
         }
       });
+  if (top_slack && map_slack) {
+    const bool top_later = Line(*top_slack) > Line(*map_slack);
+    r.Fail(top_later ? *top_slack : *map_slack,
+           "the belt slack is given twice (belt_slack_in on line " +
+               std::to_string(Line(*top_slack)) + ", restraint slack_in on line " +
+               std::to_string(Line(*map_slack)) + "); give one");
+  }
   if (!has_pulse) r.Fail(root, "the config needs a pulse (e.g. pulse: far25-562-test2)");
   if (row) {
     c.sled.pulse =

@@ -61,6 +61,120 @@ TEST(SimConfig, TablePulseFromAChannelFile) {
   }
 }
 
+TEST(SimConfig, SeatContactsWithDefaultsFromTheModel) {
+  const SimulationConfig defaults;
+  const SimConfigFile f = ParseSimConfig(
+      "pulse: far25-562-test2\n"
+      "seat:\n"
+      "  pan: { k1_lb_in: 200, k3_lb_in3: 100, restitution: 0.5, c_lb_s_in: 0.3, friction: 0.5 }\n"
+      "  back: { k1_lb_in: 80 }\n"
+      "  floor: { law: exponential, A_lb: 500, B_per_in: 0.5, C0_lb_s_in: 2 }\n"
+      "  knees: { restitution: 0.3 }\n",
+      "run.yaml");
+  const SimulationConfig& c = f.config;
+  EXPECT_EQ(c.pan.law.kind, ForceLaw::Kind::kPolynomial);
+  EXPECT_NEAR(c.pan.law.k1, 35025.367049, 1e-5);        // N/m
+  EXPECT_NEAR(c.pan.law.k3, 27144713.75263, 1e-4);      // N/m³
+  EXPECT_NEAR(c.pan.damping.hysteresis, 0.75, 1e-12);   // 1 − e²
+  EXPECT_NEAR(c.pan.damping.viscous, 52.538051, 1e-5);  // N·s/m
+  EXPECT_NEAR(c.pan.friction, 0.5, 1e-12);
+  // Keys not given keep the defaults.
+  EXPECT_NEAR(c.back.law.k1, 14010.146820, 1e-5);
+  EXPECT_NEAR(c.back.law.k3, defaults.back.law.k3, 1e-6);
+  EXPECT_NEAR(c.back.damping.hysteresis, defaults.back.damping.hysteresis, 1e-12);
+  EXPECT_NEAR(c.back.friction, defaults.back.friction, 1e-12);
+  EXPECT_EQ(c.floor.law.kind, ForceLaw::Kind::kExponential);
+  EXPECT_NEAR(c.floor.law.A, 2224.110808, 1e-5);  // N
+  EXPECT_NEAR(c.floor.law.B, 19.685039, 1e-5);    // 1/m
+  EXPECT_NEAR(c.floor.damping.viscous, 350.253670, 1e-5);
+  EXPECT_NEAR(c.knee_contact.damping.hysteresis, 0.91, 1e-12);
+  EXPECT_NEAR(c.knee_contact.law.k1, defaults.knee_contact.law.k1, 1e-9);
+}
+
+TEST(SimConfig, RestraintScalarOrMap) {
+  const SimConfigFile scalar =
+      ParseSimConfig("pulse: far25-562-test2\nrestraint: lap-shoulder\nbelt_slack_in: 1\n", "a");
+  EXPECT_EQ(scalar.config.restraint, Restraint::kLapShoulder);
+  EXPECT_NEAR(scalar.config.belt_slack, 0.0254, 1e-12);
+
+  const SimConfigFile f = ParseSimConfig(
+      "pulse: far25-562-test2\n"
+      "restraint:\n"
+      "  type: lap-shoulder\n"
+      "  slack_in: 1.5\n"
+      "  lap: { anchor_in: [-2, -13], stiffness_lb_in: 1200, k3_lb_in3: 10 }\n"
+      "  shoulder: { anchor_in: [-8, -40], stiffness_lb_in: 900 }\n"
+      "  restitution: 0.6\n"
+      "  c_lb_s_in: 0.5\n",
+      "run.yaml");
+  const SimulationConfig& c = f.config;
+  EXPECT_EQ(c.restraint, Restraint::kLapShoulder);
+  EXPECT_NEAR(c.belt_slack, 0.0381, 1e-12);
+  EXPECT_NEAR(c.lap_anchor.x(), -0.0508, 1e-12);  // x forward, z down (m)
+  EXPECT_NEAR(c.lap_anchor.y(), -0.3302, 1e-12);
+  EXPECT_NEAR(c.lap_law.k1, 210152.202296, 1e-5);   // N/m
+  EXPECT_NEAR(c.lap_law.k3, 2714471.375263, 1e-5);  // N/m³
+  EXPECT_NEAR(c.shoulder_anchor.x(), -0.2032, 1e-12);
+  EXPECT_NEAR(c.shoulder_anchor.y(), -1.016, 1e-12);
+  EXPECT_NEAR(c.shoulder_law.k1, 157614.151722, 1e-5);
+  EXPECT_NEAR(c.shoulder_law.k3, 0, 1e-12);
+  EXPECT_NEAR(c.belt_damping.hysteresis, 0.64, 1e-12);
+  EXPECT_NEAR(c.belt_damping.viscous, 87.563418, 1e-5);  // N·s/m
+
+  const SimConfigFile none =
+      ParseSimConfig("pulse: far25-562-test2\nrestraint: { type: none }\n", "b");
+  EXPECT_EQ(none.config.restraint, Restraint::kNone);
+}
+
+TEST(SimConfig, OccupantSegmentsAndJoints) {
+  const SimulationConfig defaults;
+  const SimConfigFile f = ParseSimConfig(
+      "pulse: far25-562-test2\n"
+      "occupant:\n"
+      "  segments:\n"
+      "    right_thigh: { Iyy_lb_s2_in: 1.5 }\n"  // refines thighs whatever the order
+      "    head: { weight_lb: 10, Iyy_lb_s2_in: 0.25 }\n"
+      "    thighs: { weight_lb: 22 }\n"
+      "  joints:\n"
+      "    head: { linear_in_lb_deg: 5, quadratic_in_lb_deg2: 6, viscous_in_lb_s_deg: 0.2,\n"
+      "            dissipation: 0.5 }\n"
+      "    lower_legs: { range_deg: [-140, -10] }\n"
+      "    right_lower_leg: { stop_deg: 50 }\n"
+      "    upper_arms: { range_deg: [-60, 170], range_quadratic_in_lb_deg2: 50 }\n",
+      "run.yaml");
+  auto segment = [&](const SimulationConfig& c, const std::string& name) -> const SegmentData& {
+    for (const SegmentData& s : c.occupant)
+      if (s.name == name) return s;
+    ADD_FAILURE() << name;
+    return c.occupant.front();
+  };
+  const SimulationConfig& c = f.config;
+  ASSERT_EQ(c.occupant.size(), 12u);
+  const SegmentData& head = segment(c, "head");
+  EXPECT_NEAR(head.mass, 4.5359237, 1e-12);              // kg
+  EXPECT_NEAR(head.inertia(1, 1), 0.0282462073, 1e-10);  // kg·m²
+  EXPECT_NEAR(head.inertia(0, 0), segment(defaults, "head").inertia(0, 0), 1e-15);
+  EXPECT_NEAR(head.joint.linear, 32.367769, 1e-5);       // N·m/rad
+  EXPECT_NEAR(head.joint.quadratic, 2225.443885, 1e-5);  // N·m/rad²
+  EXPECT_NEAR(head.joint.viscous, 1.294711, 1e-5);       // N·m·s/rad
+  EXPECT_NEAR(head.joint.dissipation, 0.5, 1e-12);
+  EXPECT_NEAR(head.joint.stop, segment(defaults, "head").joint.stop, 1e-12);
+  for (const char* side : {"right_", "left_"}) {
+    const std::string s = side;
+    EXPECT_NEAR(segment(c, s + "thigh").mass, 9.97903214, 1e-10) << s;
+    EXPECT_NEAR(segment(c, s + "lower_leg").joint.limit_low, -2.443460953, 1e-9) << s;
+    EXPECT_NEAR(segment(c, s + "lower_leg").joint.limit_high, -0.174532925, 1e-9) << s;
+    EXPECT_NEAR(segment(c, s + "upper_arm").joint.limit_quadratic, 18545.365709, 1e-5) << s;
+  }
+  EXPECT_NEAR(segment(c, "right_thigh").inertia(1, 1), 0.1694772435, 1e-10);
+  EXPECT_NEAR(segment(c, "left_thigh").inertia(1, 1), segment(defaults, "left_thigh").inertia(1, 1),
+              1e-15);
+  EXPECT_NEAR(segment(c, "right_lower_leg").joint.stop, 0.872664626, 1e-9);
+  EXPECT_NEAR(segment(c, "left_lower_leg").joint.stop,
+              segment(defaults, "left_lower_leg").joint.stop, 1e-12);
+  EXPECT_NEAR(segment(c, "neck").mass, segment(defaults, "neck").mass, 1e-15);
+}
+
 std::string ErrorOf(const std::string& text) {
   try {
     ParseSimConfig(text, "run.yaml");
@@ -104,6 +218,88 @@ TEST(SimConfig, ErrorsNameFileAndLine) {
       {"pulse: [1, 2\n", "run.yaml:2: YAML syntax error"},
   };
   for (const Case& c : cases) EXPECT_THAT(ErrorOf(c.text), HasSubstr(c.message)) << c.text;
+}
+
+struct ErrorCase {
+  const char* text;
+  const char* message;
+};
+
+// Misspelt keys, impossible values, friction between segments.
+TEST(SimConfig, SeatErrors) {
+  const ErrorCase cases[] = {
+      {"pulse: far25-562-test2\nseat:\n  pan: { k1_lb_in: 100 }\n  bak: { k1_lb_in: 50 }\n",
+       "run.yaml:4: unknown key 'bak' in seat (did you mean 'back'?)"},
+      {"pulse: far25-562-test2\nseat:\n  pan: { k1_lb_in: 100, restitutoin: 0.5 }\n",
+       "run.yaml:3: unknown key 'restitutoin' in seat pan (did you mean 'restitution'?)"},
+      {"pulse: far25-562-test2\nseat: { pan: { k1_lb_in: -100 } }\n",
+       "run.yaml:2: k1_lb_in must be greater than 0, got -100"},
+      {"pulse: far25-562-test2\nseat:\n  floor: { law: exponential, A_lb: 500 }\n",
+       "run.yaml:3: the exponential law needs A_lb and B_per_in"},
+      {"pulse: far25-562-test2\nseat:\n  knees: { friction: 0.2 }\n",
+       "run.yaml:3: friction does not apply to seat knees"},
+  };
+  for (const ErrorCase& c : cases) EXPECT_THAT(ErrorOf(c.text), HasSubstr(c.message)) << c.text;
+}
+
+// Misspelt keys, bad anchors and stiffness, the slack given twice, belt settings the type does
+// not have.
+TEST(SimConfig, RestraintErrors) {
+  const ErrorCase cases[] = {
+      {"pulse: far25-562-test2\nrestraint:\n  type: lap\n  lap: { anchr_in: [0, -12] }\n",
+       "run.yaml:4: unknown key 'anchr_in' in restraint lap (did you mean 'anchor_in'?)"},
+      {"pulse: far25-562-test2\nrestraint:\n  type: lap\n  lap: { anchor_in: [1, 2, 3] }\n",
+       "run.yaml:4: restraint lap anchor_in must be a list of two numbers [x, z]"},
+      {"pulse: far25-562-test2\nrestraint:\n  type: lap\n  lap: { anchor_in: -12 }\n",
+       "run.yaml:4: restraint lap anchor_in must be a list of two numbers"},
+      {"pulse: far25-562-test2\nrestraint:\n  type: lap\n  lap:\n    anchor_in: [-1, 150]\n",
+       "run.yaml:5: restraint lap anchor_in z must be from -100 to 100, got 150"},
+      {"pulse: far25-562-test2\nrestraint:\n  type: lap\n  lap: { anchor_in: [x, -12] }\n",
+       "run.yaml:4: restraint lap anchor_in is not a finite number: 'x'"},
+      {"pulse: far25-562-test2\nrestraint:\n  type: lap\n  lap: { stiffness_lb_in: -5 }\n",
+       "run.yaml:4: restraint lap stiffness_lb_in must be greater than 0, got -5"},
+      {"pulse: far25-562-test2\nbelt_slack_in: 1\nrestraint: { type: lap, slack_in: 2 }\n",
+       "run.yaml:3: the belt slack is given twice (belt_slack_in on line 2, restraint slack_in on "
+       "line 3); give one"},
+      {"pulse: far25-562-test2\nrestraint:\n  type: lap\n  slack_in: 2\nbelt_slack_in: 1\n",
+       "run.yaml:5: the belt slack is given twice"},
+      {"pulse: far25-562-test2\nrestraint:\n  type: lap\n  shoulder: { stiffness_lb_in: 800 }\n",
+       "run.yaml:4: restraint shoulder needs type lap-shoulder (the type is lap)"},
+      {"pulse: far25-562-test2\nrestraint:\n  type: none\n  lap: { stiffness_lb_in: 800 }\n",
+       "run.yaml:4: restraint lap does not apply to type none"},
+      {"pulse: far25-562-test2\nrestraint:\n  slack_in: 1\n", "run.yaml:3: restraint needs a type"},
+      {"pulse: far25-562-test2\nrestraint: { type: lap-sholder }\n",
+       "run.yaml:2: restraint type must be one of none, lap, lap-shoulder, got 'lap-sholder' (did "
+       "you mean 'lap-shoulder'?)"},
+  };
+  for (const ErrorCase& c : cases) EXPECT_THAT(ErrorOf(c.text), HasSubstr(c.message)) << c.text;
+}
+
+// Unknown segment names, impossible values, joint ranges.
+TEST(SimConfig, OccupantErrors) {
+  const ErrorCase cases[] = {
+      {"pulse: far25-562-test2\noccupant:\n  segments:\n    right_thig: { weight_lb: 20 }\n",
+       "run.yaml:4: unknown key 'right_thig' in occupant segments (did you mean 'right_thigh'?)"},
+      {"pulse: far25-562-test2\noccupant:\n  joints:\n    thigh: { stop_deg: 60 }\n",
+       "run.yaml:4: unknown key 'thigh' in occupant joints (did you mean 'thighs'?)"},
+      {"pulse: far25-562-test2\noccupant:\n  joints:\n    lower_torso: { stop_deg: 60 }\n",
+       "run.yaml:4: lower_torso has no joint"},
+      {"pulse: far25-562-test2\noccupant:\n  segments:\n    head: { weight_lb: 0 }\n",
+       "run.yaml:4: occupant segment head weight_lb must be greater than 0, got 0"},
+      {"pulse: far25-562-test2\noccupant:\n  joints:\n    neck: { dissipation: 1.5 }\n",
+       "run.yaml:4: occupant joint neck dissipation must be from 0 to 1, got 1.5"},
+      {"pulse: far25-562-test2\noccupant:\n  joints:\n    head: { range_deg: [20, -10] }\n",
+       "run.yaml:4: occupant joint head range_deg low must be below high, got [20, -10]"},
+      {"pulse: far25-562-test2\noccupant:\n  joints:\n    head: { range_deg: [10, 10] }\n",
+       "run.yaml:4: occupant joint head range_deg low must be below high"},
+      {"pulse: far25-562-test2\noccupant:\n  joints:\n    lower_legs: { range_deg: [-50, 0] }\n",
+       "run.yaml:4: occupant joint lower_legs range_deg must contain the seated posture's angle "
+       "of right_lower_leg (-81.5 deg)"},
+      {"pulse: far25-562-test2\noccupant:\n  joints:\n    upper_arms:\n"
+       "      range_deg: [-60, 170]\n",
+       "run.yaml:5: occupant joint upper_arms range_deg needs range_quadratic_in_lb_deg2"},
+  };
+  for (const ErrorCase& c : cases) EXPECT_THAT(ErrorOf(c.text), HasSubstr(c.message)) << c.text;
 }
 
 }  // namespace

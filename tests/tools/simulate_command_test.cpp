@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -69,6 +70,61 @@ TEST(CliSimulate, WritesARunThatReadsBackAndRenders) {
   ASSERT_EQ(s.code, 0) << s.err;
   const Image image = ReadPng(still);
   EXPECT_LT(test::CountColor(image, 255, 255, 255), image.width * image.height * 9 / 10);
+}
+
+// The number after `"key": ` in a summary.json.
+double JsonNumber(const std::string& json, const std::string& key) {
+  const std::size_t at = json.find("\"" + key + "\": ");
+  if (at == std::string::npos) {
+    ADD_FAILURE() << "no " << key;
+    return 0;
+  }
+  return std::strtod(json.c_str() + at + key.size() + 4, nullptr);
+}
+
+TEST(CliSimulate, AHeavierHeadStrikesTheBulkheadWithLessDeceleration) {
+  // A short run into a near bulkhead: the same padding decelerates a heavier head less (for a
+  // spring alone the peak is v √(k / m)).
+  const auto dir = test::ScratchDir("cli_simulate_head");
+  auto run = [&](const std::string& name, double head_weight_lb) {
+    const fs::path config =
+        test::WriteFile(dir, name + ".yaml",
+                        "pulse: far25-562-test2\nduration_ms: 120\nsettle_ms: 100\nrestraint: lap\n"
+                        "ahead: { kind: bulkhead, row_pitch_in: 20 }\n"
+                        "occupant:\n  segments:\n    head: { weight_lb: " +
+                            std::to_string(head_weight_lb) + " }\n");
+    const Result r = Cli({"simulate", config.string(), "-o", (dir / name).string(), "--quiet"});
+    EXPECT_EQ(r.code, 0) << r.err;
+    return Slurp(dir / name / "summary.json");
+  };
+  const std::string base = run("base", 9.29), heavy = run("heavy", 2 * 9.29);
+  for (const std::string* s : {&base, &heavy})
+    EXPECT_THAT(*s, HasSubstr("\"head_strike\": {\"with\": \"bulkhead\""));
+  EXPECT_LT(JsonNumber(heavy, "head_g"), JsonNumber(base, "head_g"));
+  EXPECT_LT(JsonNumber(heavy, "hic"), JsonNumber(base, "hic"));
+  EXPECT_GT(JsonNumber(base, "hic"), 100);
+}
+
+TEST(CliSimulate, AStrikeAtTheRecordsEndKeepsTheFarHicInsideTheRecord) {
+  // A run that ends 0.1 ms after the head reaches the bulkhead: the FAR HIC interval (strike to
+  // at least 0.2 ms later) ran past the record and the command failed. The strike time comes
+  // from a longer run of the same case, so the test does not depend on the model's timing.
+  const auto dir = test::ScratchDir("cli_simulate_late_strike");
+  auto run = [&](const std::string& name, double duration_ms) {
+    const fs::path config = test::WriteFile(
+        dir, name + ".yaml",
+        "pulse: far25-562-test2\nduration_ms: " + std::to_string(duration_ms) +
+            "\nsettle_ms: 100\nrestraint: lap\nahead: { kind: bulkhead, row_pitch_in: 25 }\n");
+    const Result r = Cli({"simulate", config.string(), "-o", (dir / name).string(), "--quiet"});
+    EXPECT_EQ(r.code, 0) << r.err;
+    return Slurp(dir / name / "summary.json");
+  };
+  const std::string full = run("full", 150);
+  ASSERT_THAT(full, HasSubstr("\"head_strike\": {\"with\": \"bulkhead\""));
+  const double strike = JsonNumber(full.substr(full.find("\"head_strike\"")), "t");
+  const std::string late = run("late", strike * 1000 + 0.1);
+  EXPECT_THAT(late, HasSubstr("\"head_strike\": {\"with\": \"bulkhead\""));
+  EXPECT_THAT(late, HasSubstr("\"measure\": \"HIC\""));
 }
 
 TEST(CliSimulate, ConfigErrorsNameFileAndLine) {

@@ -135,7 +135,9 @@ dynamics::RunResult WriteRun(const dynamics::SimulationConfig& config, const std
   // such contact the HIC requirement does not apply (a head meeting its own knees is not a
   // strike on structure: it is reported, with HIC36 above, but not checked).
   if (r.head_strike.happened) {
-    const double t0 = r.head_strike.time, t1 = std::max(r.head_strike.end, t0 + 2e-4);
+    // A strike in the record's last samples: the interval stops at the record's end.
+    const double t1 = std::min(std::max(r.head_strike.end, r.head_strike.time + 2e-4), t.back());
+    const double t0 = std::min(r.head_strike.time, t1 - 2e-4);
     far.hic = injury::Hic(t, head, injury::HicOptions{injury::kUnlimitedWindow, t0, t1}).hic;
   }
   far.lumbar_compression_lb = s.lumbar_compression_lb;
