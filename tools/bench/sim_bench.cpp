@@ -16,17 +16,28 @@ int main(int argc, char** argv) {
   c.sled.pulse =
       Pulse::IdealTriangle(row->delta_v_ft_s * 12 * kInch, row->peak_g, row->time_to_peak_s);
   c.sled.initial_speed = row->delta_v_ft_s * 12 * kInch;
-  std::vector<double> seconds;
+  auto since = [](auto t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  std::vector<double> seconds, settling;
   std::size_t samples = 0;
   for (int i = 0; i < runs; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
+    // The settling alone (Prepare: three relaxation passes of settle_ms each), then the whole
+    // command's simulation (settling included), interleaved so both see the same machine load.
+    auto t0 = std::chrono::steady_clock::now();
+    const PreparedRun p = Prepare(c);
+    settling.push_back(since(t0));
+    t0 = std::chrono::steady_clock::now();
     const RunResult r = Simulate(c);
-    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    seconds.push_back(since(t0));
     samples = r.channel_times.size();
   }
   std::sort(seconds.begin(), seconds.end());
+  std::sort(settling.begin(), settling.end());
   std::printf(
-      "FAR 25.562 Test 2, 200 ms at 0.1 ms RK4 (+%.0f ms settling), %zu channel samples: median "
-      "%.3f s, min %.3f s, max %.3f s over %d runs\n",
-      c.settle * 1000, samples, seconds[seconds.size() / 2], seconds.front(), seconds.back(), runs);
+      "FAR 25.562 Test 2, 200 ms at 0.1 ms RK4, %zu channel samples: median %.3f s, min %.3f s, "
+      "max %.3f s over %d runs (goal 1 s on one core)\n"
+      "  of which settling (3 x %.0f ms of relaxation into the seat): median %.3f s\n",
+      samples, seconds[seconds.size() / 2], seconds.front(), seconds.back(), runs,
+      c.settle * 1000, settling[settling.size() / 2]);
 }
