@@ -77,6 +77,39 @@ double EdgeWeight(const Surface& sf, double s, double* slope) {
   return 1 - u * u * (3 - 2 * u);
 }
 
+// The point of an axis-aligned ellipse's boundary (semi-axes e0, e1, centred at the origin)
+// closest to a point p inside it: Eberly's bisection on the Lagrange parameter t of
+// x = (e0² y0 / (t + e0²), e1² y1 / (t + e1²)), in the first quadrant, then reflected back.
+Vector2d ClosestOnEllipse(double e0, double e1, const Vector2d& p) {
+  const double tiny = 1e-12 * std::max(e0, e1);
+  const double y0 = std::max(std::abs(p.x()), tiny), y1 = std::max(std::abs(p.y()), tiny);
+  const double m = std::min(e0, e1);
+  double lo = -m * m, hi = 0;  // F(lo+) > 0 >= F(0) for a point inside
+  for (int i = 0; i < 60; ++i) {
+    const double t = 0.5 * (lo + hi);
+    const double r0 = e0 * y0 / (t + e0 * e0), r1 = e1 * y1 / (t + e1 * e1);
+    (r0 * r0 + r1 * r1 > 1 ? lo : hi) = t;
+  }
+  const double t = 0.5 * (lo + hi);
+  return {std::copysign(e0 * e0 * y0 / (t + e0 * e0), p.x()),
+          std::copysign(e1 * e1 * y1 / (t + e1 * e1), p.y())};
+}
+
+// The edge of a bounded surface beyond whose end the ellipse centre lies (along > s_max or
+// < s_min), as a point against the ellipse: how far the edge is inside it (the distance to the
+// nearest boundary point, 0 at the boundary from either side, so the energy is continuous), and
+// the direction that pushes the segment off it. 0 when the edge is outside the ellipse.
+double EdgeDepth(const Surface& sf, double along, const Vector2d& centre, const Matrix2d& r_el,
+                 double a, double c, Vector2d* edge, Vector2d* normal) {
+  if (along <= sf.s_max && along >= sf.s_min) return 0;
+  *edge = sf.origin + sf.tangent * (along > sf.s_max ? sf.s_max : sf.s_min);
+  const Vector2d local = r_el.transpose() * (*edge - centre);
+  if (local.x() * local.x() / (a * a) + local.y() * local.y() / (c * c) >= 1) return 0;
+  const Vector2d closest = ClosestOnEllipse(a, c, local);
+  *normal = r_el * -Vector2d(closest.x() / (a * a), closest.y() / (c * c)).normalized();
+  return (closest - local).norm();
+}
+
 }  // namespace
 
 struct OccupantModel::Kin {
@@ -283,35 +316,50 @@ void OccupantModel::Evaluate(double t, const VectorQ& q, const VectorQ& qd, Eval
       // deepest point slides over the ellipse as it turns: its s has no such gradient).
       const double along = (centre - sf.origin).dot(sf.tangent);
       double slope = 0;
-      const double w = depth > 0 ? EdgeWeight(sf, along, &slope) : 0;
-      if (w <= 0) continue;
-      const Vector2d p_f = sled.p + sled.r * point;  // formulation frame
-      const Jacobian jp = k.PointJacobian(path_[i], p_f);
-      const Vector2d v_rel = sled.r.transpose() * (jp * qd - sled.v);
-      const double rate = -v_rel.dot(sf.normal), slip = v_rel.dot(sf.tangent);
-      double elastic = 0;
-      const double fn = w * ElementForce(sf.law, sf.damping, options_.dissipation,
-                                         options_.unloading_speed, depth, rate, &elastic);
-      elastic *= w;
-      // −∂(w E)/∂s along the tangent: conservative, zero inside the extent.
-      const double f_edge = -slope * sf.law.Energy(depth);
-      double ft = 0;
-      if (options_.dissipation && sf.friction > 0)
-        ft = -sf.friction * fn * slip /
-             std::sqrt(slip * slip + options_.slip_speed * options_.slip_speed);
-      const Vector2d force = sled.r * (fn * sf.normal + ft * sf.tangent);
-      rhs.noalias() += jp.transpose() * force;
-      out->external_force[i] += force;
-      if (f_edge != 0) {
-        const Vector2d edge = sled.r * (f_edge * sf.tangent);
-        rhs.noalias() += k.PointJacobian(path_[i], sled.p + sled.r * centre).transpose() * edge;
-        out->external_force[i] += edge;
+      const double w = EdgeWeight(sf, along, &slope);
+      // Where the centre is past an end, the plane's share w fades and the edge takes the rest:
+      // w E(δ) + (1 − w) E(edge depth), continuous, so the ends are as sharp as drawn (a head
+      // coming over the top of a seat back meets its edge, not a rounded-off plane).
+      Vector2d edge = Vector2d::Zero(), edge_normal = Vector2d::Zero();
+      const double edge_depth =
+          w < 1 ? EdgeDepth(sf, along, centre, r_el, el.a, el.c, &edge, &edge_normal) : 0;
+      double f_edge = 0;  // −∂/∂s of the blend, along the tangent at the centre
+      auto apply = [&](double weight, double dep, const Vector2d& at, const Vector2d& dir) {
+        const Vector2d p_f = sled.p + sled.r * at;  // formulation frame
+        const Jacobian jp = k.PointJacobian(path_[i], p_f);
+        const Vector2d v_rel = sled.r.transpose() * (jp * qd - sled.v);
+        const Vector2d along_dir(-dir.y(), dir.x());
+        const double rate = -v_rel.dot(dir), slip = v_rel.dot(along_dir);
+        double elastic = 0;
+        const double fn = weight * ElementForce(sf.law, sf.damping, options_.dissipation,
+                                                options_.unloading_speed, dep, rate, &elastic);
+        elastic *= weight;
+        double ft = 0;
+        if (options_.dissipation && sf.friction > 0)
+          ft = -sf.friction * fn * slip /
+               std::sqrt(slip * slip + options_.slip_speed * options_.slip_speed);
+        const Vector2d force = sled.r * (fn * dir + ft * along_dir);
+        rhs.noalias() += jp.transpose() * force;
+        out->external_force[i] += force;
+        out->power_dissipative += -(fn - elastic) * rate + ft * slip;
+        out->contact_force[c] += fn;
+        out->contact_deflection[c] = std::max(out->contact_deflection[c], dep);
+        out->contact_friction[c] += ft;
+        out->contact_rate[c] = rate;
+      };
+      if (depth > 0 && w > 0) {
+        apply(w, depth, point, sf.normal);
+        f_edge -= slope * sf.law.Energy(depth);
       }
-      out->power_dissipative += -(fn - elastic) * rate + ft * slip;
-      out->contact_force[c] = fn;
-      out->contact_deflection[c] = depth;
-      out->contact_friction[c] = ft;
-      out->contact_rate[c] = rate;
+      if (edge_depth > 0) {
+        apply(1 - w, edge_depth, edge, edge_normal);
+        f_edge += slope * sf.law.Energy(edge_depth);
+      }
+      if (f_edge != 0) {
+        const Vector2d force = sled.r * (f_edge * sf.tangent);
+        rhs.noalias() += k.PointJacobian(path_[i], sled.p + sled.r * centre).transpose() * force;
+        out->external_force[i] += force;
+      }
     }
     for (std::size_t c = 0; c < env.sphere_contacts.size(); ++c) {
       const SphereContact& sc = env.sphere_contacts[c];
@@ -421,7 +469,12 @@ double OccupantModel::PotentialEnergy(const VectorQ& q) const {
     const double depth = (sf.origin - point).dot(sf.normal);
     const double along = (centre - sf.origin).dot(sf.tangent);
     double slope = 0;
-    if (depth > 0) e += EdgeWeight(sf, along, &slope) * sf.law.Energy(depth);
+    const double w = EdgeWeight(sf, along, &slope);
+    if (depth > 0) e += w * sf.law.Energy(depth);
+    Vector2d edge, edge_normal;
+    if (w < 1)
+      e += (1 - w) *
+           sf.law.Energy(EdgeDepth(sf, along, centre, r_el, el.a, el.c, &edge, &edge_normal));
   }
   for (const SphereContact& sc : env.sphere_contacts) {
     const Vector2d pa = k.pos[sc.segment_a] + PitchMatrix(k.theta[sc.segment_a]) * Xz(sc.centre_a);

@@ -53,10 +53,13 @@ struct Surface {
   Eigen::Vector2d tangent = Eigen::Vector2d::UnitX();  ///< unit; normal = its turn towards −z
   Eigen::Vector2d normal = -Eigen::Vector2d::UnitY();  ///< unit, out of the surface
   double s_min = -1e9, s_max = 1e9;                    ///< extent along the tangent, m
-  /// Past an end of the extent the contact's elastic energy fades to zero over this distance
-  /// (smoothstep), so a loaded contact never switches off at an edge: the energy w(s) E(δ) is
-  /// continuous and its tangential gradient −E w'(s) pushes the body off the edge. 0: a sharp
-  /// edge (the contact simply ends there).
+  /// Past an end of the extent (tested at the ellipse centre, a point fixed to the segment)
+  /// the plane's share w(s) of the contact fades to zero over this distance (smoothstep) and
+  /// the end's edge, a sharp point as the geometry draws it, takes the rest: the energy
+  /// w E(δ_plane) + (1 − w) E(δ_edge) is continuous (δ_edge, the edge's distance inside the
+  /// ellipse, is 0 at its boundary), its tangential gradient acts at the centre, and a loaded
+  /// contact never switches off at an edge. 0: a sharp cut (only for surfaces nothing reaches
+  /// the end of).
   double edge_ramp = 0;  ///< m
   ForceLaw law;
   Damping damping;

@@ -86,7 +86,7 @@ Environment BuildEnvironment(const SimulationConfig& config,
     s.normal = Dir(normal_pitch_deg);
     s.s_min = s_min;
     s.s_max = s_max;
-    // Bounded surfaces end in a rounded edge: contact fades out over an inch and a half.
+    // Bounded surfaces end in a sharp edge; the plane hands over to it over 1.5 in (model.hpp).
     if (s_min > -1e8 || s_max < 1e8) s.edge_ramp = 1.5 * kInch;
     s.law = c.law;
     s.damping = c.damping;

@@ -90,11 +90,65 @@ TEST(Simulation, LapBeltedOccupantJackKnifesWithoutRollingThePelvis) {
   EXPECT_LT(r.energy_error, 0.01);
 }
 
+// How deep the skull is in a solid drawn as the half-space behind a face (through `origin`,
+// facing the occupant along `normal`) that ends at `top` along `up` (the seat back's top edge):
+// the largest depth of the skull's boundary, sampled at 7200 points from the written pose
+// (segment centre and pitch) and the skull ellipse, independently of the model's contact
+// geometry. A point's depth is the lesser of its distances to the face and to the top.
+// Negative: the clearance of the nearest point.
+double SkullInto(const RunResult& r, const SimulationConfig& c, std::size_t k,
+                 const Eigen::Vector2d& origin, const Eigen::Vector2d& normal,
+                 const Eigen::Vector2d& up, double top) {
+  const std::size_t head = 3;
+  EXPECT_EQ(r.segment_names[head], "head");
+  const ContactEllipse& skull = c.occupant[head].ellipses[0];
+  const double theta = r.pose_pitch[k][head];
+  const Eigen::Vector2d centre =
+      r.pose_position[k][head] +
+      PitchMatrix(theta) * Eigen::Vector2d(skull.centre.x(), skull.centre.z());
+  const Eigen::Matrix2d axes = PitchMatrix(theta + skull.pitch);
+  double deepest = -1e9;
+  for (int i = 0; i < 7200; ++i) {
+    const double u = 2 * 3.14159265358979323846 * i / 7200;
+    const Eigen::Vector2d p =
+        centre + axes * Eigen::Vector2d(skull.a * std::cos(u), skull.c * std::sin(u));
+    const double behind = (p - origin).dot(-normal), below = top - (p - origin).dot(up);
+    deepest = std::max(deepest, std::min(behind, below));
+  }
+  return deepest;
+}
+
+// The first pose sample at or after the head strike (poses at every step).
+std::size_t StrikeSample(const RunResult& r) {
+  std::size_t k = 0;
+  while (k + 1 < r.pose_times.size() && r.pose_times[k] < r.head_strike.time - 1e-9) ++k;
+  return k;
+}
+
+// ... and where the geometry says: the seat ahead's back shell as tools/assetgen draws it (its
+// rear face 3.2 in cushion + 0.8 in shell behind the cushion face, reclined 15 deg about the
+// pan's rear edge at z = -15.2 in, 26 in high, shifted by the row pitch). The head comes over
+// the top: it meets the top edge, which the model takes as sharp as drawn.
 TEST(Simulation, HeadStrikeOnTheSeatAheadIsStable) {
-  const RunResult r = Simulate(Far25Test2());  // seat row 35 in ahead by default
+  constexpr double kDeg = 3.14159265358979323846 / 180;
+  SimulationConfig c = Far25Test2();  // seat row 35 in ahead by default
+  c.output_interval = c.step;
+  const RunResult r = Simulate(c);
   const Motion m = MotionOf(r);
-  EXPECT_TRUE(r.head_strike.happened);
+  ASSERT_TRUE(r.head_strike.happened);
   EXPECT_EQ(r.head_strike.with, "seat_ahead");
+  const Eigen::Vector2d face_normal(std::cos(15 * kDeg), -std::sin(15 * kDeg));  // fwd, up
+  const Eigen::Vector2d origin =
+      Eigen::Vector2d(c.row_pitch, -15.2 * kInch) - (3.2 + 0.8) * kInch * face_normal;
+  const Eigen::Vector2d up(-std::sin(15 * kDeg), -std::cos(15 * kDeg));  // along the back
+  const std::size_t k = StrikeSample(r);
+  const double before = SkullInto(r, c, k - 1, origin, -face_normal, up, 26 * kInch);
+  const double at = SkullInto(r, c, k, origin, -face_normal, up, 26 * kInch);
+  std::printf("skull %.4f in into the seat-ahead shell before, %.4f in at the first contact\n",
+              before / kInch, at / kInch);
+  EXPECT_LT(before, 0);
+  EXPECT_GE(at, 0);
+  EXPECT_LT(at, 0.05 * kInch);
   EXPECT_LT(m.pelvis_rotation_deg, 45);
   EXPECT_LT(Peak(r, "head_ar_g"), 300);
   EXPECT_LT(r.energy_error, 0.01);
@@ -171,24 +225,16 @@ TEST(Simulation, SeedBulkheadCaseStrikesTheBulkhead) {
   std::printf("bulkhead strike at %.4f s, %.1f ft/s\n", r.head_strike.time,
               r.head_strike.speed / (12 * kInch));
   EXPECT_GT(r.head_strike.speed / (12 * kInch), 30);
-  const std::size_t head = 3;
-  ASSERT_EQ(r.segment_names[head], "head");
-  const ContactEllipse& skull = c.occupant[head].ellipses[0];
-  auto front = [&](std::size_t k) {
-    const double theta = r.pose_pitch[k][head];
-    const Eigen::Vector2d centre =
-        r.pose_position[k][head] +
-        PitchMatrix(theta) * Eigen::Vector2d(skull.centre.x(), skull.centre.z());
-    const double phi = theta + skull.pitch;  // the ellipse's a axis from +x
-    return centre.x() + std::hypot(skull.a * std::cos(phi), skull.c * std::sin(phi));
-  };
-  std::size_t k = 0;
-  while (k + 1 < r.pose_times.size() && r.pose_times[k] < r.head_strike.time - 1e-9) ++k;
-  std::printf("skull front %.4f in before, %.4f in at the first contact; bulkhead at 35 in\n",
-              front(k - 1) / kInch, front(k) / kInch);
-  EXPECT_LT(front(k - 1), c.row_pitch);
-  EXPECT_GE(front(k), c.row_pitch);
-  EXPECT_LT(front(k) - c.row_pitch, 0.05 * kInch);  // one step at 13 m/s: 1.3 mm
+  const Eigen::Vector2d origin(c.row_pitch, 0), normal(-1, 0);  // the face, facing aft
+  const std::size_t k = StrikeSample(r);
+  const Eigen::Vector2d up(0, -1);  // the panel is 48 in tall
+  const double before = SkullInto(r, c, k - 1, origin, normal, up, 48 * kInch);
+  const double at = SkullInto(r, c, k, origin, normal, up, 48 * kInch);
+  std::printf("skull %.4f in into the bulkhead before, %.4f in at the first contact\n",
+              before / kInch, at / kInch);
+  EXPECT_LT(before, 0);
+  EXPECT_GE(at, 0);
+  EXPECT_LT(at, 0.05 * kInch);  // one step at 13 m/s: 1.3 mm
 }
 
 }  // namespace

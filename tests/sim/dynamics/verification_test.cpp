@@ -122,20 +122,24 @@ double PeakAbs(const RunResult& r, const std::string& name) {
 }
 
 TEST(Verification, HalvingTheStepChangesPeaksByUnderOnePercent) {
-  SimulationConfig c = Far25Test2();
-  const RunResult a = Simulate(c);
-  c.step = 0.5e-4;
-  const RunResult b = Simulate(c);
-  // Compare on the common 10 kHz samples (the finer run records every other step).
-  for (const char* name : {"head_ar_g", "lap_belt_lb"}) {
-    const double pa = PeakAbs(a, name), pb = PeakAbs(b, name);
-    std::printf("%s: %.3f vs %.3f (%.3f %%)\n", name, pa, pb, 100 * std::abs(pa - pb) / pb);
-    EXPECT_LT(std::abs(pa - pb), 0.01 * pb) << name;
+  // Nothing ahead (the head meets the knees) and a seat row ahead (the head strikes the top
+  // edge of its back): both impacts, at the two steps.
+  for (const FrontKind front : {FrontKind::kNone, FrontKind::kSeatBack}) {
+    SimulationConfig c = Far25Test2(front);
+    const RunResult a = Simulate(c);
+    c.step = 0.5e-4;
+    const RunResult b = Simulate(c);
+    // Compare on the common 10 kHz samples (the finer run records every other step).
+    for (const char* name : {"head_ar_g", "lap_belt_lb"}) {
+      const double pa = PeakAbs(a, name), pb = PeakAbs(b, name);
+      std::printf("%s: %.3f vs %.3f (%.3f %%)\n", name, pa, pb, 100 * std::abs(pa - pb) / pb);
+      EXPECT_LT(std::abs(pa - pb), 0.01 * pb) << name;
+    }
+    const double ha = SimpleHic(a.channel_times, a.Find("head_ar_g")->values, 0.036).value;
+    const double hb = SimpleHic(b.channel_times, b.Find("head_ar_g")->values, 0.036).value;
+    std::printf("HIC36: %.2f vs %.2f (%.3f %%)\n", ha, hb, 100 * std::abs(ha - hb) / hb);
+    EXPECT_LT(std::abs(ha - hb), 0.01 * hb);
   }
-  const double ha = SimpleHic(a.channel_times, a.Find("head_ar_g")->values, 0.036).value;
-  const double hb = SimpleHic(b.channel_times, b.Find("head_ar_g")->values, 0.036).value;
-  std::printf("HIC36: %.2f vs %.2f\n", ha, hb);
-  EXPECT_LT(std::abs(ha - hb), 0.01 * hb);
 }
 
 TEST(Verification, SledMotionAndPseudoForceGiveTheSameRelativeMotion) {
@@ -277,6 +281,69 @@ TEST(Verification, EllipsoidDropReboundsWithTheSetRestitution) {
     EXPECT_NEAR(ratio, restitution, 2e-3 * restitution);
     EXPECT_LE(worst_gain, 1e-9);
   }
+}
+
+// The same massive ellipse thrown at the end of a bounded plane, sliding back over the edge
+// while in contact, without dissipation: the plane's share fades as the centre passes the end
+// (over the 1.5 in the seats use) and the edge (a point) takes the rest. Energy is conserved
+// through it, to RK4's truncation: halving the step shrinks the error by more than 8 (a force
+// that is not the gradient of the blended potential leaves an error that does not shrink).
+TEST(Verification, EdgeContactConservesEnergy) {
+  auto segments = Gebod50thMale();
+  segments[0].mass = 1e6;
+  segments[0].ellipses[0].centre = Eigen::Vector3d::Zero();
+  segments[0].ellipses[0].pitch = 0;
+  const SimulationConfig c;
+  VectorQ q = PostureCoordinates(c.posture, segments);
+  q[2] = 0.3;
+  const ContactEllipse& el = segments[0].ellipses[0];
+  Environment env;
+  Surface top;
+  top.name = "top";
+  top.origin = Eigen::Vector2d(q[0], q[1] + el.c + 0.004);
+  top.tangent = Eigen::Vector2d::UnitX();
+  top.normal = -Eigen::Vector2d::UnitY();
+  top.s_max = -0.02;  // the edge 2 cm behind the centre: the centre is past the end
+  top.edge_ramp = 1.5 * kInch;
+  top.law.k1 = 1e10;
+  top.law.k3 = 1e13;
+  env.surfaces.push_back(top);
+  env.contacts.push_back({0, 0, 0});
+  ModelOptions o;
+  o.gravity = 0;
+  o.dissipation = false;
+  OccupantModel model(segments, env, o);
+  model.SetNeutral(q);
+  double errors[2] = {0, 0};
+  for (int pass = 0; pass < 2; ++pass) {
+    const double h = pass == 0 ? 1e-4 : 0.5e-4;
+    IntegratorState s;
+    s.q = q;
+    s.qd[0] = -0.4;  // sliding back over the edge
+    s.qd[1] = 0.5;   // +z: down onto it
+    const double e0 = model.KineticEnergy(s.q, s.qd) + model.PotentialEnergy(s.q);
+    double peak_force = 0, edge_force = 0;
+    Evaluation e;
+    for (int k = 0; k < std::lround(0.15 / h); ++k) {
+      StepRk4(model, h, &s);
+      errors[pass] =
+          std::max(errors[pass],
+                   std::abs(model.KineticEnergy(s.q, s.qd) + model.PotentialEnergy(s.q) - e0) / e0);
+      model.Evaluate(s.t, s.q, s.qd, &e);
+      peak_force = std::max(peak_force, e.contact_force[0]);
+      // The centre still past the end: what pushes is (partly) the edge.
+      if (s.q[0] - top.origin.x() > top.s_max)
+        edge_force = std::max(edge_force, e.contact_force[0]);
+    }
+    std::printf(
+        "step %.2g s: energy error %.2e, peak force %.3g N (%.3g N with the centre past "
+        "the end), leaves at (%.4f, %.4f) m/s\n",
+        h, errors[pass], peak_force, edge_force, s.qd[0], s.qd[1]);
+    EXPECT_GT(edge_force, 0);
+    EXPECT_LT(s.qd[1], 0);  // bounced up
+    EXPECT_LT(errors[pass], 1e-5);
+  }
+  EXPECT_GT(errors[0] / errors[1], 8);
 }
 
 }  // namespace
