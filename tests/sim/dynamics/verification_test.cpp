@@ -235,18 +235,27 @@ TEST(Verification, SingleSegmentPendulumPeriod) {
   EXPECT_NEAR(period / expected, 1.0, 1e-3);
 }
 
-// The pelvis ellipse, centred on a massive lower torso (1e6 kg, so that the limbs hanging on it
-// do not matter), dropped at 5 m/s (head impacts are 8-13 m/s; the hysteresis blends in over an
-// unloading rate of 5 cm/s, 1 % of this speed: at 1 m/s e = 0.3 came out 0.302) without gravity on
-// a plane with restitution e: the rebound speed is e times the impact speed, and the energy never
-// increases on the way.
+// The pelvis ellipse centred on a massive lower torso (1e6 kg, so that the limbs hanging on it
+// do not matter), in the seated posture.
+struct MassivePelvis {
+  std::vector<SegmentData> segments = Gebod50thMale();
+  VectorQ q;
+  MassivePelvis() {
+    segments[0].mass = 1e6;
+    segments[0].ellipses[0].centre = Eigen::Vector3d::Zero();
+    segments[0].ellipses[0].pitch = 0;
+    q = PostureCoordinates(SimulationConfig().posture, segments);
+  }
+};
+
+// The massive pelvis ellipse dropped at 5 m/s (head impacts are 8-13 m/s; the hysteresis blends in
+// over an unloading rate of 5 cm/s, 1 % of this speed: at 1 m/s e = 0.3 came out 0.302) without
+// gravity on a plane with restitution e: the rebound speed is e times the impact speed, and the
+// energy never increases on the way.
 TEST(Verification, EllipsoidDropReboundsWithTheSetRestitution) {
-  auto segments = Gebod50thMale();
-  segments[0].mass = 1e6;
-  segments[0].ellipses[0].centre = Eigen::Vector3d::Zero();
-  segments[0].ellipses[0].pitch = 0;
-  const SimulationConfig c;
-  VectorQ q = PostureCoordinates(c.posture, segments);
+  const MassivePelvis m;
+  const auto& segments = m.segments;
+  VectorQ q = m.q;
   q[2] = 0;  // ellipse axes along the plane: it lands on the point under its centre
   for (const double restitution : {0.3, 0.6, 0.9}) {
     Environment env;
@@ -289,12 +298,9 @@ TEST(Verification, EllipsoidDropReboundsWithTheSetRestitution) {
 // through it, to RK4's truncation: halving the step shrinks the error by more than 8 (a force
 // that is not the gradient of the blended potential leaves an error that does not shrink).
 TEST(Verification, EdgeContactConservesEnergy) {
-  auto segments = Gebod50thMale();
-  segments[0].mass = 1e6;
-  segments[0].ellipses[0].centre = Eigen::Vector3d::Zero();
-  segments[0].ellipses[0].pitch = 0;
-  const SimulationConfig c;
-  VectorQ q = PostureCoordinates(c.posture, segments);
+  const MassivePelvis m;
+  const auto& segments = m.segments;
+  VectorQ q = m.q;
   q[2] = 0.3;
   const ContactEllipse& el = segments[0].ellipses[0];
   Environment env;
