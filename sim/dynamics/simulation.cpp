@@ -404,6 +404,10 @@ RunResult Simulate(const SimulationConfig& config, const std::function<void(doub
   IntegratorState s;
   s.q = run.q;
   s.qd = run.qd;
+  if (!(s.q.allFinite() && s.qd.allFinite())) {
+    r.diverged_at = 0;  // settling already failed
+    return r;
+  }
   const double energy0 = model.KineticEnergy(s.q, s.qd) + model.PotentialEnergy(s.q);
   double max_residual = 0;
   Vector2d head0 = Vector2d::Zero();
@@ -493,6 +497,10 @@ RunResult Simulate(const SimulationConfig& config, const std::function<void(doub
       record(&r.head_knee, e.sphere_force[i] > 0 && env.sphere_contacts[i].segment_a == head,
              env.sphere_contacts[i].name);
     if (progress && k % 200 == 0) progress(static_cast<double>(k) / static_cast<double>(steps));
+    if (!last && !(next.q.allFinite() && next.qd.allFinite())) {
+      r.diverged_at = s.t;  // a step too coarse for the stiffest element: nothing after is data
+      break;
+    }
     if (!last) s = next;
   }
   r.energy_error = r.peak_kinetic_energy > 0 ? max_residual / r.peak_kinetic_energy : 0;

@@ -107,6 +107,9 @@ struct RunResult {
   std::vector<Channel> channels;
   // Summary.
   double energy_error = 0;  ///< |energy-balance residual| max over the run / peak KE
+  /// s, the first step whose state is not finite (the run stops there); −1: none. A
+  /// non-finite state after settling is reported at 0.
+  double diverged_at = -1;
   double peak_kinetic_energy = 0;
   double head_excursion = 0;  ///< max forward travel of the head centre in the sled frame, m
   /// The head's first contact with the structure ahead (the seat back or bulkhead: a head

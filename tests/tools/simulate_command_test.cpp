@@ -127,6 +127,27 @@ TEST(CliSimulate, AStrikeAtTheRecordsEndKeepsTheFarHicInsideTheRecord) {
   EXPECT_THAT(late, HasSubstr("\"measure\": \"HIC\""));
 }
 
+TEST(CliSimulate, AnUnstableRunIsRefusedAndACoarseOneWarned) {
+  const auto dir = test::ScratchDir("cli_simulate_unstable");
+  // 1 ms steps on a 10^7 lb/in pan: the energy balance is off by hundreds of per cent.
+  const fs::path bad = test::WriteFile(
+      dir, "unstable.yaml",
+      "pulse: far25-562-test2\nstep_ms: 1\nseat: { pan: { k1_lb_in: 10000000 } }\n");
+  const Result r = Cli({"simulate", bad.string(), "-o", (dir / "run").string(), "--quiet"});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.err, HasSubstr(bad.string() + ": the simulation is numerically unstable"));
+  EXPECT_THAT(r.err, HasSubstr("step_ms 1"));
+  EXPECT_FALSE(fs::exists(dir / "run"));  // nothing written, not even the folder
+  // 1 ms on the default laws: usable but coarse (2.5 %): written, with a warning.
+  const fs::path coarse =
+      test::WriteFile(dir, "coarse.yaml", "pulse: far25-562-test2\nstep_ms: 1\n");
+  const Result w = Cli({"simulate", coarse.string(), "-o", (dir / "coarse").string(), "--quiet"});
+  ASSERT_EQ(w.code, 0) << w.err;
+  EXPECT_THAT(w.out, HasSubstr("warning: the energy balance closes only to"));
+  EXPECT_THAT(Slurp(dir / "coarse" / "summary.json"),
+              HasSubstr("\"warnings\": [\"the energy balance closes only to"));
+}
+
 TEST(CliSimulate, ConfigErrorsNameFileAndLine) {
   const auto dir = test::ScratchDir("cli_simulate_errors");
   const fs::path config =

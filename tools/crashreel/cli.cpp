@@ -431,8 +431,8 @@ int Demo(const Arguments& a, std::ostream& out) {
   out << "crashreel demo: " << config_file.string() << " with a seat row 35 in ahead\n";
   RunSummary summary;
   const dynamics::RunResult run =
-      WriteRun(config.config, "FAR 25.562 Test 2, lap belt, seat row 35 in ahead", dir / "run",
-               AssetDir(), ::isatty(2) != 0, &summary);
+      WriteRun(config.config, "FAR 25.562 Test 2, lap belt, seat row 35 in ahead",
+               config_file.string(), dir / "run", AssetDir(), ::isatty(2) != 0, &summary);
   out << (dir / "run").string() << ": poses.csv sled.csv channels.csv summary.json scene.yaml\n";
 
   const LoadedScene scene = LoadSceneFiles(dir / "run" / "scene.yaml");

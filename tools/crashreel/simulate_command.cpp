@@ -69,8 +69,9 @@ std::string ColumnName(const dynamics::RunResult& r, const std::string& name) {
 std::vector<Flag> SimulateFlags() { return {{"--output", true}, {"--quiet", false}}; }
 
 dynamics::RunResult WriteRun(const dynamics::SimulationConfig& config, const std::string& title,
-                             const std::filesystem::path& dir, const std::filesystem::path& assets,
-                             bool progress, RunSummary* summary) {
+                             const std::string& source, const std::filesystem::path& dir,
+                             const std::filesystem::path& assets, bool progress,
+                             RunSummary* summary) {
   int last_percent = -1;
   const auto report = [&](double f) {
     const int percent = static_cast<int>(f * 100);
@@ -81,6 +82,23 @@ dynamics::RunResult WriteRun(const dynamics::SimulationConfig& config, const std
   };
   const dynamics::RunResult r = dynamics::Simulate(config, report);
   if (progress && last_percent < 100) std::fprintf(stderr, "\rsimulating 100 %%\n");
+  const std::string step = "step_ms " + Num(config.step * 1000, "%g");
+  if (r.diverged_at >= 0)
+    throw Error(source, 0,
+                "the simulation is numerically unstable: the state stopped being finite at t = " +
+                    Num(r.diverged_at, "%.4f") + " s (" + step +
+                    " is too coarse for the stiffest contact, belt or joint stop; a smaller "
+                    "step_ms or softer laws fix it)");
+  if (r.energy_error > kEnergyRefused)
+    throw Error(source, 0,
+                "the simulation is numerically unstable: its energy balance is off by " +
+                    Num(r.energy_error * 100, "%.1f") + " % of the peak kinetic energy (" + step +
+                    "; verified runs close within 1 %): a smaller step_ms or softer laws fix it");
+  RunSummary s;
+  if (r.energy_error > kEnergyWarned)
+    s.warnings.push_back("the energy balance closes only to " + Num(r.energy_error * 100, "%.1f") +
+                         " % of the peak kinetic energy (verified runs: within 1 %); " + step +
+                         " may be too coarse: results are approximate");
 
   // poses.csv: segment mass-centre frames in the sled frame, inches and Bryant degrees.
   std::string poses = "time_s,segment,x_in,y_in,z_in,phi1_deg,phi2_deg,phi3_deg\n";
@@ -113,7 +131,6 @@ dynamics::RunResult WriteRun(const dynamics::SimulationConfig& config, const std
 
   // Criteria of the unfiltered model signals (the model has no sensor noise; `crashreel
   // criteria RUN/channels.csv` applies the SAE J211 filters).
-  RunSummary s;
   const std::vector<double>& t = r.channel_times;
   const std::vector<double>& head = r.Find("head_ar_g")->values;
   const std::vector<double>& chest = r.Find("chest_ar_g")->values;
@@ -171,7 +188,11 @@ dynamics::RunResult WriteRun(const dynamics::SimulationConfig& config, const std
     << "  \"max_head_excursion_in\": " << Num(r.head_excursion / kInch) << ",\n"
     << "  \"head_strike\": " << ContactJson(r.head_strike) << ",\n"
     << "  \"head_knee_contact\": " << ContactJson(r.head_knee) << ",\n";
-  j << "  \"energy_residual_of_peak_ke\": " << Num(r.energy_error) << "\n}\n";
+  std::string warnings;
+  for (const std::string& w : s.warnings)
+    warnings += std::string(warnings.empty() ? "" : ", ") + "\"" + w + "\"";
+  j << "  \"energy_residual_of_peak_ke\": " << Num(r.energy_error) << ",\n"
+    << "  \"warnings\": [" << warnings << "]\n}\n";
   s.json = j.str();
   WriteText(dir / "summary.json", s.json);
 
@@ -207,13 +228,19 @@ int SimulateCommand(const Arguments& a, std::ostream& out, const std::filesystem
   const SimConfigFile file = ReadSimConfig(a.positional[0]);
   const std::filesystem::path dir = *output;
   std::error_code ec;
+  const bool existed = std::filesystem::exists(dir, ec);
   std::filesystem::create_directories(dir, ec);
   if (ec) throw Error(dir.string(), 0, "cannot create the run folder: " + ec.message());
   RunSummary s;
   const bool progress = !a.Has("--quiet") && ::isatty(2) != 0;
-  const dynamics::RunResult r =
-      WriteRun(file.config, std::filesystem::path(a.positional[0]).stem().string(), dir, assets,
-               progress, &s);
+  dynamics::RunResult r;
+  try {
+    r = WriteRun(file.config, std::filesystem::path(a.positional[0]).stem().string(),
+                 a.positional[0], dir, assets, progress, &s);
+  } catch (const Error&) {
+    if (!existed) std::filesystem::remove_all(dir, ec);  // the folder we made, still empty
+    throw;
+  }
   out << "crashreel simulate: " << a.positional[0] << " -> " << dir.string() << "\n";
   out << "  HIC36 " << Num(s.hic, "%.0f") << " (" << Num(s.hic_t1 * 1000, "%.1f") << "-"
       << Num(s.hic_t2 * 1000, "%.1f") << " ms), SI " << Num(s.si, "%.0f") << ", head 3 ms clip "
@@ -230,6 +257,7 @@ int SimulateCommand(const Arguments& a, std::ostream& out, const std::filesystem
         << Num(r.head_knee.speed / (12 * kInch), "%.1f") << " ft/s\n";
   if (!r.head_strike.happened) out << "  no head strike on structure: HIC not checked\n";
   out << "  FAR " << (s.far_pass ? "pass" : "FAIL") << "\n" << s.far_text;
+  for (const std::string& w : s.warnings) out << "  warning: " << w << "\n";
   out << "  energy residual " << Num(r.energy_error * 100, "%.2f") << " % of peak KE\n";
   return 0;
 }

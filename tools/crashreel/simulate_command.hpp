@@ -27,12 +27,18 @@ struct RunSummary {
   double lap_belt_peak_lb = 0, shoulder_belt_peak_lb = 0, lumbar_compression_lb = 0;
   bool far_pass = true;
   std::string far_text;  ///< one line per check
+  std::vector<std::string> warnings;
   std::string json;
 };
 
-/// Simulates `config` into `dir` (which must exist), returning the result and its summary.
+/// Simulates `config` (read from `source`) into `dir` (which must exist), returning the result
+/// and its summary. A run that is numerically unstable (a non-finite state, or an energy balance
+/// off by more than kEnergyRefused of the peak kinetic energy) throws Error(source, ...) before
+/// anything is written; one off by more than kEnergyWarned gets a warning in the summary.
+inline constexpr double kEnergyWarned = 0.01, kEnergyRefused = 0.10;
 dynamics::RunResult WriteRun(const dynamics::SimulationConfig& config, const std::string& title,
-                             const std::filesystem::path& dir, const std::filesystem::path& assets,
-                             bool progress, RunSummary* summary);
+                             const std::string& source, const std::filesystem::path& dir,
+                             const std::filesystem::path& assets, bool progress,
+                             RunSummary* summary);
 
 }  // namespace crashreel::cli

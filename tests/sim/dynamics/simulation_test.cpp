@@ -237,5 +237,20 @@ TEST(Simulation, SeedBulkheadCaseStrikesTheBulkhead) {
   EXPECT_LT(at, 0.05 * kInch);  // one step at 13 m/s: 1.3 mm
 }
 
+// A step far too coarse for a stiff cushion: the state stops being finite, the run says when
+// and stops there (the command refuses to write such a run).
+TEST(Simulation, ANonFiniteStateIsReportedNotWritten) {
+  SimulationConfig c = Far25Test2();
+  c.step = 1e-3;
+  c.pan.law.k1 = 1e11;  // N/m: ωh ≈ 86 at 1 ms
+  const RunResult r = Simulate(c);
+  EXPECT_EQ(r.diverged_at, 0);  // already while settling
+  EXPECT_TRUE(r.pose_times.empty());
+  c.pan.law.k1 = 1e9;  // unstable more slowly: finite, but the energy balance is far off
+  const RunResult slow = Simulate(c);
+  EXPECT_EQ(slow.diverged_at, -1);
+  EXPECT_GT(slow.energy_error, 1.0);
+}
+
 }  // namespace
 }  // namespace crashreel::dynamics
