@@ -400,7 +400,7 @@ SimConfigFile ParseSimConfig(const std::string& text, const std::string& name) {
   std::optional<double> speed, pitch;
   const NamedPulse* row = nullptr;
   bool has_pulse = false;
-  std::optional<YAML::Node> top_slack, map_slack;
+  std::optional<YAML::Node> top_slack, map_slack, ahead, pitch_node;
   r.ForEach(
       root, "the simulation config",
       {"pulse", "initial_speed_ft_s", "pitch_deg", "duration_ms", "step_ms", "output_ms",
@@ -460,6 +460,7 @@ SimConfigFile ParseSimConfig(const std::string& text, const std::string& name) {
         if (key == "seat") ReadSeat(r, v, &c);
         if (key == "occupant") OccupantReader(r, &c).Read(v);
         if (key == "ahead") {
+          ahead.emplace(v);
           r.ForEach(
               v, "ahead", {"kind", "row_pitch_in", "contact"},
               [&](const std::string& k, const YAML::Node& n) {
@@ -469,7 +470,10 @@ SimConfigFile ParseSimConfig(const std::string& text, const std::string& name) {
                             : s == "seat" ? FrontKind::kSeatBack
                                           : FrontKind::kBulkhead;
                 }
-                if (k == "row_pitch_in") c.row_pitch = r.Within(n, k, 20, 80) * kInch;
+                if (k == "row_pitch_in") {
+                  c.row_pitch = r.Within(n, k, 20, 80) * kInch;
+                  pitch_node.emplace(n);
+                }
                 if (k == "contact")
                   c.front_contact = ReadContact(r, n, "ahead contact", c.front_contact);
               });
@@ -495,6 +499,22 @@ SimConfigFile ParseSimConfig(const std::string& text, const std::string& name) {
   c.sled.initial_speed = *speed;
   c.sled.pitch = pitch.value_or(0);
   if (c.output_interval < c.step) r.Fail(root, "output_ms must not be shorter than step_ms");
+  // The structure ahead must clear the seated occupant (the knees reach about 25 in forward).
+  if (const auto overlaps = OverlapsAhead(c); !overlaps.empty()) {
+    std::string list;
+    for (const auto& [what, depth] : overlaps) {
+      char buffer[96];
+      std::snprintf(buffer, sizeof buffer, "%s%s %.2f in", list.empty() ? "" : ", ", what.c_str(),
+                    depth / kInch);
+      list += buffer;
+    }
+    char pitch_text[32];
+    std::snprintf(pitch_text, sizeof pitch_text, "%g in", c.row_pitch / kInch);
+    r.Fail(pitch_node ? *pitch_node : *ahead,
+           std::string(c.front == FrontKind::kBulkhead ? "the bulkhead" : "the seat ahead") +
+               " at " + pitch_text + " overlaps the seated occupant (" + list +
+               " deep): a larger row_pitch_in is needed");
+  }
   return out;
 }
 

@@ -209,6 +209,27 @@ Environment BuildEnvironment(const SimulationConfig& config,
   return env;
 }
 
+std::vector<std::pair<std::string, double>> OverlapsAhead(const SimulationConfig& config) {
+  std::vector<std::pair<std::string, double>> out;
+  if (config.front == FrontKind::kNone) return out;
+  const VectorQ q = PostureCoordinates(config.posture, config.occupant);
+  ModelOptions o;
+  o.sled.pitch = config.sled.pitch;
+  const OccupantModel model(config.occupant, BuildEnvironment(config, config.occupant), o);
+  Evaluation e;
+  model.Evaluate(0, q, VectorQ::Zero(), &e);
+  const Environment& env = model.environment();
+  for (std::size_t i = 0; i < env.contacts.size(); ++i) {
+    const PlaneContact& pc = env.contacts[i];
+    const std::string& surface = env.surfaces[pc.surface].name;
+    if ((surface == "seat_ahead" || surface == "bulkhead") && e.contact_force[i] > 0) {
+      const SegmentData& seg = config.occupant[pc.segment];
+      out.emplace_back(seg.name + " " + seg.ellipses[pc.ellipse].name, e.contact_deflection[i]);
+    }
+  }
+  return out;
+}
+
 VectorQ PostureCoordinates(const Posture& posture, const std::vector<SegmentData>& segments) {
   VectorQ q = VectorQ::Zero();
   q[0] = posture.root.x();

@@ -14,6 +14,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/dynamics/model.hpp"
@@ -69,6 +70,10 @@ struct SimulationConfig {
 /// Surfaces (pan, back, floor, structure ahead), contact pairs and belts in the sled frame.
 Environment BuildEnvironment(const SimulationConfig& config,
                              const std::vector<SegmentData>& segments);
+
+/// The occupant's contacts with the structure ahead that are already loaded in the requested
+/// posture (a row pitch too short for the seated occupant), as "segment ellipse" and depth (m).
+std::vector<std::pair<std::string, double>> OverlapsAhead(const SimulationConfig& config);
 
 /// Generalised coordinates of a sled-frame posture.
 VectorQ PostureCoordinates(const Posture& posture, const std::vector<SegmentData>& segments);

@@ -215,6 +215,12 @@ TEST(SimConfig, ErrorsNameFileAndLine) {
       {"pulse: far25-562-test2\npulse: far25-562-test1\n",
        "run.yaml:2: key 'pulse' repeats line 1"},
       {"restraint: lap\n", "needs a pulse"},
+      // The seat ahead must clear the seated occupant's knees (they reach about 28 in).
+      {"pulse: far25-562-test2\nahead:\n  kind: seat\n  row_pitch_in: 24\n",
+       "run.yaml:4: the seat ahead at 24 in overlaps the seated occupant (right_thigh thigh 4.91 "
+       "in, right_lower_leg shank 4.76 in"},
+      {"pulse: far25-562-test2\nahead: { kind: bulkhead, row_pitch_in: 20 }\n",
+       "run.yaml:2: the bulkhead at 20 in overlaps the seated occupant"},
       {"pulse: [1, 2\n", "run.yaml:2: YAML syntax error"},
   };
   for (const Case& c : cases) EXPECT_THAT(ErrorOf(c.text), HasSubstr(c.message)) << c.text;

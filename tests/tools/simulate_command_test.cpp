@@ -83,14 +83,14 @@ double JsonNumber(const std::string& json, const std::string& key) {
 }
 
 TEST(CliSimulate, AHeavierHeadStrikesTheBulkheadWithLessDeceleration) {
-  // A short run into a near bulkhead: the same padding decelerates a heavier head less (for a
-  // spring alone the peak is v √(k / m)).
+  // A short run into a bulkhead (34 in: the nearest the seated feet clear is 33 in): the same
+  // padding decelerates a heavier head less (for a spring alone the peak is v √(k / m)).
   const auto dir = test::ScratchDir("cli_simulate_head");
   auto run = [&](const std::string& name, double head_weight_lb) {
     const fs::path config =
         test::WriteFile(dir, name + ".yaml",
-                        "pulse: far25-562-test2\nduration_ms: 120\nsettle_ms: 100\nrestraint: lap\n"
-                        "ahead: { kind: bulkhead, row_pitch_in: 20 }\n"
+                        "pulse: far25-562-test2\nduration_ms: 160\nsettle_ms: 100\nrestraint: lap\n"
+                        "ahead: { kind: bulkhead, row_pitch_in: 34 }\n"
                         "occupant:\n  segments:\n    head: { weight_lb: " +
                             std::to_string(head_weight_lb) + " }\n");
     const Result r = Cli({"simulate", config.string(), "-o", (dir / name).string(), "--quiet"});
@@ -114,12 +114,12 @@ TEST(CliSimulate, AStrikeAtTheRecordsEndKeepsTheFarHicInsideTheRecord) {
     const fs::path config = test::WriteFile(
         dir, name + ".yaml",
         "pulse: far25-562-test2\nduration_ms: " + std::to_string(duration_ms) +
-            "\nsettle_ms: 100\nrestraint: lap\nahead: { kind: bulkhead, row_pitch_in: 25 }\n");
+            "\nsettle_ms: 100\nrestraint: lap\nahead: { kind: bulkhead, row_pitch_in: 34 }\n");
     const Result r = Cli({"simulate", config.string(), "-o", (dir / name).string(), "--quiet"});
     EXPECT_EQ(r.code, 0) << r.err;
     return Slurp(dir / name / "summary.json");
   };
-  const std::string full = run("full", 150);
+  const std::string full = run("full", 170);
   ASSERT_THAT(full, HasSubstr("\"head_strike\": {\"with\": \"bulkhead\""));
   const double strike = JsonNumber(full.substr(full.find("\"head_strike\"")), "t");
   const std::string late = run("late", strike * 1000 + 0.1);
