@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "io/channels_csv.hpp"
+#include "io/pose_csv.hpp"
 #include "io/text.hpp"
 #include "sim/kinematics/error.hpp"
 
@@ -382,6 +383,93 @@ Pulse TablePulse(const ConfigReader& r, const YAML::Node& node, const std::strin
   return Pulse(table.times, decel);
 }
 
+// A starting posture from a pose CSV (io/pose_csv.hpp, the format of
+// assets/postures/seated.csv), beside the config: the first sample of each of the occupant's
+// segments, which must be a pure pitch (the model is planar) and placed where the joint chain
+// puts it from the lower torso and the pitches (within 1 mm), so that the file shows what runs.
+Posture ReadPosture(const ConfigReader& r, const YAML::Node& node, const std::string& config,
+                    const std::vector<SegmentData>& occupant) {
+  if (!node.IsScalar()) r.Fail(node, "posture must be a pose CSV file name");
+  std::filesystem::path file = node.Scalar();
+  if (file.is_relative()) file = std::filesystem::path(config).parent_path() / file;
+  const PoseTrack track = ReadPoseCsv(file);
+  // The line of a segment's first row, for messages.
+  const std::string text = ReadTextFile(file.string());
+  auto line_of = [&](const std::string& segment) {
+    int found = 0, column = -1;
+    ForEachCsvRow(text, [&](int line, const std::vector<std::string_view>& fields) {
+      if (column < 0) {
+        for (std::size_t k = 0; k < fields.size(); ++k)
+          if (fields[k] == "segment") column = static_cast<int>(k);
+        return;
+      }
+      if (!found && column < static_cast<int>(fields.size()) && fields[column] == segment)
+        found = line;
+    });
+    return found;
+  };
+  Posture posture;
+  for (const SegmentData& seg : occupant) {
+    const SegmentTrack* t = track.Find(seg.name);
+    if (!t) throw Error(file.string(), 0, "the posture has no pose for segment " + seg.name);
+    const Eigen::Matrix3d m = t->poses.front().q.toRotationMatrix();
+    if (std::abs(m(1, 0)) > 1e-6 || std::abs(m(0, 1)) > 1e-6 || std::abs(m(1, 2)) > 1e-6 ||
+        std::abs(m(2, 1)) > 1e-6)
+      throw Error(file.string(), line_of(seg.name),
+                  seg.name + " has roll or yaw: the planar model takes a pitch (phi2) only");
+    posture.pitch[seg.name] = std::atan2(m(0, 2), m(0, 0));
+    if (seg.parent.empty())
+      posture.root = Eigen::Vector2d(t->poses.front().p.x(), t->poses.front().p.z());
+  }
+  // Where the chain puts every segment.
+  const OccupantModel model(occupant, Environment{}, ModelOptions{});
+  std::vector<Eigen::Vector2d> position;
+  std::vector<double> angle;
+  model.SledFramePlacement(0, PostureCoordinates(posture, occupant), &position, &angle);
+  for (std::size_t i = 0; i < occupant.size(); ++i) {
+    const Eigen::Vector3d p = track.Find(occupant[i].name)->poses.front().p;
+    const Eigen::Vector3d chain(position[i].x(), model.lateral()[i], position[i].y());
+    if ((p - chain).norm() > 1e-3) {
+      char buffer[256];
+      std::snprintf(buffer, sizeof buffer,
+                    "%s at (%.3f, %.3f, %.3f) in is %.3f in from where the joints put it from the "
+                    "lower torso and the pitches, (%.3f, %.3f, %.3f) in",
+                    occupant[i].name.c_str(), p.x() / kInch, p.y() / kInch, p.z() / kInch,
+                    (p - chain).norm() / kInch, chain.x() / kInch, chain.y() / kInch,
+                    chain.z() / kInch);
+      throw Error(file.string(), line_of(occupant[i].name), buffer);
+    }
+  }
+  return posture;
+}
+
+// `posture: FILE.csv`, or a map that changes a posture (the file's or the default seated one):
+// `root_in: [x, z]` (the lower torso's centre, sled frame) and `pitch_deg: {segment: deg}`.
+Posture ReadPostureKey(const ConfigReader& r, const YAML::Node& node, const std::string& config,
+                       const std::vector<SegmentData>& occupant) {
+  if (node.IsScalar()) return ReadPosture(r, node, config, occupant);
+  Posture posture = DefaultSeatedPosture();
+  if (node.IsMap() && node["file"]) posture = ReadPosture(r, node["file"], config, occupant);
+  std::vector<std::string_view> names;
+  for (const SegmentData& seg : occupant) names.push_back(seg.name);
+  r.ForEach(node, "posture", {"file", "root_in", "pitch_deg"},
+            [&](const std::string& key, const YAML::Node& v) {
+              if (key == "root_in") {
+                r.Pair(v, "posture root_in", "[x, z] (inches, x forward, z down)");
+                posture.root = Eigen::Vector2d(r.Within(v[0], "posture root_in x", -100, 100),
+                                               r.Within(v[1], "posture root_in z", -100, 100)) *
+                               kInch;
+              }
+              if (key == "pitch_deg")
+                r.ForEach(v, "posture pitch_deg", names,
+                          [&](const std::string& segment, const YAML::Node& d) {
+                            posture.pitch[segment] =
+                                r.Within(d, "pitch_deg " + segment, -360, 360) * kDeg;
+                          });
+            });
+  return posture;
+}
+
 }  // namespace
 
 SimConfigFile ParseSimConfig(const std::string& text, const std::string& name) {
@@ -400,11 +488,11 @@ SimConfigFile ParseSimConfig(const std::string& text, const std::string& name) {
   std::optional<double> speed, pitch;
   const NamedPulse* row = nullptr;
   bool has_pulse = false;
-  std::optional<YAML::Node> top_slack, map_slack, ahead, pitch_node;
+  std::optional<YAML::Node> top_slack, map_slack, ahead, pitch_node, posture_node;
   r.ForEach(
       root, "the simulation config",
       {"pulse", "initial_speed_ft_s", "pitch_deg", "duration_ms", "step_ms", "output_ms",
-       "settle_ms", "restraint", "belt_slack_in", "ahead", "seat", "occupant"},
+       "settle_ms", "restraint", "belt_slack_in", "ahead", "seat", "occupant", "posture"},
       [&](const std::string& key, const YAML::Node& v) {
         if (key == "pulse") {
           has_pulse = true;
@@ -459,6 +547,7 @@ SimConfigFile ParseSimConfig(const std::string& text, const std::string& name) {
         if (key == "restraint") ReadRestraint(r, v, &c, &map_slack);
         if (key == "seat") ReadSeat(r, v, &c);
         if (key == "occupant") OccupantReader(r, &c).Read(v);
+        if (key == "posture") posture_node.emplace(v);
         if (key == "ahead") {
           ahead.emplace(v);
           r.ForEach(
@@ -499,6 +588,7 @@ SimConfigFile ParseSimConfig(const std::string& text, const std::string& name) {
   c.sled.initial_speed = *speed;
   c.sled.pitch = pitch.value_or(0);
   if (c.output_interval < c.step) r.Fail(root, "output_ms must not be shorter than step_ms");
+  if (posture_node) c.posture = ReadPostureKey(r, *posture_node, name, c.occupant);
   // The structure ahead must clear the seated occupant (the knees reach about 25 in forward).
   if (const auto overlaps = OverlapsAhead(c); !overlaps.empty()) {
     std::string list;

@@ -47,6 +47,14 @@
 ///     contact: { law: exponential, A_lb: 720, B_per_in: 0.71, C0_lb_s_in: 1.0 }
 ///     # contact: { law: polynomial, k1_lb_in: 150, k3_lb_in3: 50, restitution: 0.6,
 ///     #            c_lb_s_in: 0.2, friction: 0.3 }
+///     # refused when it overlaps the seated occupant (seat from 29 in, bulkhead from 33 in
+///     # with the default posture), at the row_pitch_in line, naming segments and depths
+///   posture: seated.csv           # optional: a pose CSV beside the config (the format of
+///                                 # assets/postures/seated.csv; first sample, pitch only, the
+///                                 # positions where the joint chain puts them within 1 mm), or
+///   # posture: { file: seated.csv, root_in: [3.7, -20.9], pitch_deg: { right_lower_leg: 0 } }
+///   #   changes the file's (default: the shipped seated) posture: the lower torso's centre
+///   #   (sled frame, inches) and segment pitches (deg, sled frame, nose up)
 ///
 /// Unknown keys and impossible values throw crashreel::Error "file:line: message", with a
 /// nearest-key suggestion for a misspelt key.

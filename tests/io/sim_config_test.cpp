@@ -8,7 +8,9 @@
 #include <cmath>
 #include <fstream>
 
+#include "io/text.hpp"
 #include "sim/kinematics/error.hpp"
+#include "tests/test_support.hpp"
 
 namespace crashreel {
 namespace {
@@ -306,6 +308,77 @@ TEST(SimConfig, OccupantErrors) {
        "run.yaml:5: occupant joint upper_arms range_deg needs range_quadratic_in_lb_deg2"},
   };
   for (const ErrorCase& c : cases) EXPECT_THAT(ErrorOf(c.text), HasSubstr(c.message)) << c.text;
+}
+
+// `posture:` a pose CSV (the shipped seated posture reads back as the default), or a map that
+// changes the root and some pitches; the file's positions must follow the joint chain.
+TEST(SimConfig, PostureFromAFileOrChanged) {
+  constexpr double kDeg = 3.14159265358979323846 / 180;
+  const std::string seated = test::SourcePath("assets/postures/seated.csv").string();
+  const Posture defaults = DefaultSeatedPosture();
+  const SimulationConfig c =
+      ParseSimConfig("pulse: far25-562-test2\nposture: " + seated + "\n", "run.yaml").config;
+  EXPECT_NEAR((c.posture.root - defaults.root).norm(), 0, 1e-6);  // 4 decimals of an inch
+  for (const auto& [segment, pitch] : defaults.pitch)
+    EXPECT_NEAR(c.posture.pitch.at(segment), pitch, 1e-6) << segment;
+  const SimulationConfig m = ParseSimConfig(
+                                 "pulse: far25-562-test2\nposture:\n  root_in: [4, -21]\n"
+                                 "  pitch_deg: { right_lower_leg: -5, left_lower_leg: -5 }\n",
+                                 "run.yaml")
+                                 .config;
+  EXPECT_NEAR(m.posture.root.x(), 4 * kInch, 1e-12);
+  EXPECT_NEAR(m.posture.root.y(), -21 * kInch, 1e-12);
+  EXPECT_NEAR(m.posture.pitch.at("left_lower_leg"), -5 * kDeg, 1e-12);
+  EXPECT_NEAR(m.posture.pitch.at("head"), defaults.pitch.at("head"), 1e-12);
+  // Tucking the feet back lets a bulkhead at 30 in clear them.
+  EXPECT_THAT(ErrorOf("pulse: far25-562-test2\nahead: { kind: bulkhead, row_pitch_in: 30 }\n"),
+              HasSubstr("right_lower_leg foot"));
+  EXPECT_NO_THROW(
+      ParseSimConfig("pulse: far25-562-test2\nahead: { kind: bulkhead, row_pitch_in: 30 }\n"
+                     "posture: { pitch_deg: { right_lower_leg: 0, left_lower_leg: 0 } }\n",
+                     "run.yaml"));
+}
+
+TEST(SimConfig, PostureErrors) {
+  const auto dir = test::ScratchDir("sim_config_posture");
+  const std::string seated = ReadTextFile(test::SourcePath("assets/postures/seated.csv").string());
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string t = seated;
+    const std::size_t at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return t.replace(at, from.size(), to);
+  };
+  const auto moved = test::WriteFile(dir, "moved.csv", replaced("head,3.1307", "head,3.5307"));
+  const auto rolled = test::WriteFile(
+      dir, "rolled.csv",
+      replaced("head,3.1307,0.0000,-44.2374,0.0000", "head,3.1307,0.0000,-44.2374,5.0000"));
+  std::string no_head;  // the posture without its head rows (it holds two samples)
+  for (std::size_t at = 0, next = 0; at < seated.size(); at = next) {
+    const std::size_t end = seated.find('\n', at);
+    next = end == std::string::npos ? seated.size() : end + 1;
+    const std::string line = seated.substr(at, next - at);
+    if (line.find(",head,") == std::string::npos) no_head += line;
+  }
+  const auto headless = test::WriteFile(dir, "headless.csv", no_head);
+  auto with = [](const std::filesystem::path& f) {
+    return "pulse: far25-562-test2\nposture: " + f.string() + "\n";
+  };
+  EXPECT_THAT(ErrorOf(with(moved)),
+              HasSubstr(moved.string() +
+                        ":5: head at (3.531, 0.000, -44.237) in is 0.400 in from where the joints "
+                        "put it"));
+  EXPECT_THAT(ErrorOf(with(rolled)),
+              HasSubstr(rolled.string() + ":5: head has roll or yaw: the planar model takes a "
+                                          "pitch (phi2) only"));
+  EXPECT_THAT(ErrorOf(with(headless)),
+              HasSubstr(headless.string() + ": the posture has no pose for segment head"));
+  EXPECT_THAT(ErrorOf("pulse: far25-562-test2\nposture:\n  pitch_deg: { right_lower_lag: 5 }\n"),
+              HasSubstr("run.yaml:3: unknown key 'right_lower_lag' in posture pitch_deg (did you "
+                        "mean 'right_lower_leg'?)"));
+  EXPECT_THAT(ErrorOf("pulse: far25-562-test2\nposture: { root_in: [4] }\n"),
+              HasSubstr("run.yaml:2: posture root_in"));
+  EXPECT_THAT(ErrorOf("pulse: far25-562-test2\nposture: { tilt: 3 }\n"),
+              HasSubstr("run.yaml:2: unknown key 'tilt' in posture"));
 }
 
 }  // namespace
