@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "sim/kinematics/error.hpp"
 
@@ -63,54 +64,113 @@ double ElementForce(const ForceLaw& law, const Damping& damping, bool dissipatio
   return std::max(0.0, force);
 }
 
-// The edge weight of a bounded surface at the tangential coordinate s of the deepest point:
-// 1 inside the extent, a smoothstep down to 0 over `ramp` beyond either end; *slope = dw/ds.
-double EdgeWeight(const Surface& sf, double s, double* slope) {
-  *slope = 0;
-  if (s >= sf.s_min && s <= sf.s_max) return 1;
-  if (sf.edge_ramp <= 0) return 0;
-  const double beyond = s > sf.s_max ? s - sf.s_max : sf.s_min - s;
-  if (beyond >= sf.edge_ramp) return 0;
-  const double u = beyond / sf.edge_ramp;
-  const double du = (s > sf.s_max ? 1.0 : -1.0) / sf.edge_ramp;
-  *slope = -6 * u * (1 - u) * du;
-  return 1 - u * u * (3 - 2 * u);
-}
-
 // The point of an axis-aligned ellipse's boundary (semi-axes e0, e1, centred at the origin)
-// closest to a point p inside it: Eberly's bisection on the Lagrange parameter t of
-// x = (e0² y0 / (t + e0²), e1² y1 / (t + e1²)), in the first quadrant, then reflected back.
+// closest to a point p, inside or outside: Eberly's bisection on the Lagrange parameter t of
+// x = (e0² y0 / (t + e0²), e1² y1 / (t + e1²)) in the first quadrant, then reflected back.
 Vector2d ClosestOnEllipse(double e0, double e1, const Vector2d& p) {
   const double tiny = 1e-12 * std::max(e0, e1);
   const double y0 = std::max(std::abs(p.x()), tiny), y1 = std::max(std::abs(p.y()), tiny);
-  const double m = std::min(e0, e1);
-  double lo = -m * m, hi = 0;  // F(lo+) > 0 >= F(0) for a point inside
-  for (int i = 0; i < 60; ++i) {
-    const double t = 0.5 * (lo + hi);
+  auto excess = [&](double t) {
     const double r0 = e0 * y0 / (t + e0 * e0), r1 = e1 * y1 / (t + e1 * e1);
-    (r0 * r0 + r1 * r1 > 1 ? lo : hi) = t;
+    return r0 * r0 + r1 * r1 - 1;  // decreasing in t
+  };
+  const double m = std::min(e0, e1);
+  double lo = -m * m, hi = std::max(e0, e1) * std::hypot(y0, y1);  // excess(lo+) > 0 > excess(hi)
+  if (excess(0) <= 0)
+    hi = 0;
+  else
+    lo = 0;
+  for (int i = 0; i < 64; ++i) {
+    const double t = 0.5 * (lo + hi);
+    (excess(t) > 0 ? lo : hi) = t;
   }
   const double t = 0.5 * (lo + hi);
   return {std::copysign(e0 * e0 * y0 / (t + e0 * e0), p.x()),
           std::copysign(e1 * e1 * y1 / (t + e1 * e1), p.y())};
 }
 
-// The edge of a bounded surface beyond whose end the ellipse centre lies (along > s_max or
-// < s_min), as a point against the ellipse: how far the edge is inside it (the distance to the
-// nearest boundary point, 0 at the boundary from either side, so the energy is continuous), and
-// the direction that pushes the segment off it. 0 when the edge is outside the ellipse.
-double EdgeDepth(const Surface& sf, double along, const Vector2d& centre, const Matrix2d& r_el,
-                 double a, double c, Vector2d* edge, Vector2d* normal) {
-  if (along <= sf.s_max && along >= sf.s_min) return 0;
-  *edge = sf.origin + sf.tangent * (along > sf.s_max ? sf.s_max : sf.s_min);
-  const Vector2d local = r_el.transpose() * (*edge - centre);
-  if (local.x() * local.x() / (a * a) + local.y() * local.y() / (c * c) >= 1) return 0;
-  const Vector2d closest = ClosestOnEllipse(a, c, local);
-  *normal = r_el * -Vector2d(closest.x() / (a * a), closest.y() / (c * c)).normalized();
-  return (closest - local).norm();
-}
-
 }  // namespace
+
+SolidTouch SolidContact(const Surface& sf, const Eigen::Vector2d& centre,
+                        const Eigen::Matrix2d& r_el, double a, double c) {
+  // The ellipse's reach along a unit direction (its support distance from the centre) and the
+  // boundary point there.
+  auto reach = [&](const Vector2d& dir) {
+    const Vector2d l = r_el.transpose() * dir;
+    return std::sqrt(a * a * l.x() * l.x() + c * c * l.y() * l.y());
+  };
+  auto support = [&](const Vector2d& dir) {
+    const Vector2d l = r_el.transpose() * dir;
+    return Vector2d(centre + r_el * (Vector2d(a * a * l.x(), c * c * l.y()) / reach(dir)));
+  };
+  // The depth is min over pushes u (u·n >= 0) of f(u) = h_solid(u) + reach(−u) − centre·u:
+  // the distance from the centre to the boundary of the solid grown by the ellipse. Its
+  // candidates: u = n (the face), u = ±t (a finite end's face) and, between n and an end's
+  // face, the corner's arc. Any candidate <= 0 separates them.
+  const Vector2d& n = sf.normal;
+  const Vector2d& t = sf.tangent;
+  SolidTouch best{(sf.origin - centre).dot(n) + reach(-n), Vector2d::Zero(), n};
+  if (best.depth <= 0) return best;
+  best.point = support(-n);
+  struct End {
+    Vector2d corner, nu;
+  };
+  std::array<End, 2> ends;
+  int count = 0;
+  for (const double end : {sf.s_max, sf.s_min}) {
+    if (std::abs(end) >= 1e8) continue;  // unbounded that way
+    const End e{sf.origin + end * t, end == sf.s_max ? t : Vector2d(-t)};
+    const double f = (e.corner - centre).dot(e.nu) + reach(-e.nu);
+    if (f <= 0) return {f, Vector2d::Zero(), e.nu};
+    if (f < best.depth) best = {f, support(-e.nu), e.nu};
+    ends[count++] = e;
+  }
+  for (int k = 0; k < count; ++k) {
+    const End& e = ends[k];
+    const Vector2d local = r_el.transpose() * (e.corner - centre);
+    const bool inside = local.x() * local.x() / (a * a) + local.y() * local.y() / (c * c) < 1;
+    auto push = [&](double phi) { return Vector2d(std::cos(phi) * n + std::sin(phi) * e.nu); };
+    auto f = [&](double phi) {
+      const Vector2d u = push(phi);
+      return (e.corner - centre).dot(u) + reach(-u);
+    };
+    constexpr double kQuarter = 1.5707963267948966;
+    if (!inside) {
+      // Outside, the arc's least f is −(the corner's distance to the ellipse), at its closest
+      // point (unique outside a convex shape), if that point's normal is one of the corner's.
+      const Vector2d closest = ClosestOnEllipse(a, c, local);
+      const Vector2d u =
+          -(r_el * Vector2d(closest.x() / (a * a), closest.y() / (c * c))).normalized();
+      if (u.dot(n) >= 0 && u.dot(e.nu) >= 0)
+        return {-(closest - local).norm(), Vector2d::Zero(), u};
+      continue;
+    }
+    // Inside, the corner may lie on either side of the ellipse's medial axis: minimise f over
+    // the arc itself (8 samples, then golden section on the best bracket).
+    constexpr int kSamples = 8;
+    int at = 0;
+    double lowest = std::numeric_limits<double>::infinity();
+    for (int i = 0; i <= kSamples; ++i) {
+      const double v = f(kQuarter * i / kSamples);
+      if (v < lowest) lowest = v, at = i;
+    }
+    double lo = kQuarter * std::max(0, at - 1) / kSamples;
+    double hi = kQuarter * std::min(kSamples, at + 1) / kSamples;
+    constexpr double kGolden = 0.6180339887498949;
+    double x1 = hi - kGolden * (hi - lo), x2 = lo + kGolden * (hi - lo);
+    double f1 = f(x1), f2 = f(x2);
+    for (int i = 0; i < 26; ++i) {  // the bracket shrinks to 1e-6 rad
+      if (f1 < f2) {
+        hi = x2, x2 = x1, f2 = f1, x1 = hi - kGolden * (hi - lo), f1 = f(x1);
+      } else {
+        lo = x1, x1 = x2, f1 = f2, x2 = lo + kGolden * (hi - lo), f2 = f(x2);
+      }
+    }
+    const double phi = 0.5 * (lo + hi), v = f(phi);
+    if (v < best.depth) best = {v, support(-push(phi)), push(phi)};
+  }
+  return best;
+}
 
 struct OccupantModel::Kin {
   std::vector<double> theta, omega;
@@ -306,60 +366,28 @@ void OccupantModel::Evaluate(double t, const VectorQ& q, const VectorQ& qd, Eval
       const Matrix2d r_seg = sled.r.transpose() * PitchMatrix(k.theta[i]);
       const Vector2d centre = sled.r.transpose() * (k.pos[i] - sled.p) + r_seg * Xz(el.centre);
       const Matrix2d r_el = r_seg * PitchMatrix(el.pitch);
-      const Vector2d d = r_el.transpose() * (-sf.normal);  // deepest direction, ellipse axes
-      const Vector2d scaled(el.a * el.a * d.x(), el.c * el.c * d.y());
-      const double norm = std::sqrt(el.a * el.a * d.x() * d.x() + el.c * el.c * d.y() * d.y());
-      const Vector2d point = centre + r_el * (scaled / norm);
-      const double depth = (sf.origin - point).dot(sf.normal);
-      // The extent is tested at the ellipse centre, a point fixed to the segment, so that the
-      // edge fade w(s) E(δ) is a potential whose tangential force acts at that centre (the
-      // deepest point slides over the ellipse as it turns: its s has no such gradient).
-      const double along = (centre - sf.origin).dot(sf.tangent);
-      double slope = 0;
-      const double w = EdgeWeight(sf, along, &slope);
-      // Where the centre is past an end, the plane's share w fades and the edge takes the rest:
-      // w E(δ) + (1 − w) E(edge depth), continuous, so the ends are as sharp as drawn (a head
-      // coming over the top of a seat back meets its edge, not a rounded-off plane).
-      Vector2d edge = Vector2d::Zero(), edge_normal = Vector2d::Zero();
-      const double edge_depth =
-          w < 1 ? EdgeDepth(sf, along, centre, r_el, el.a, el.c, &edge, &edge_normal) : 0;
-      double f_edge = 0;  // −∂/∂s of the blend, along the tangent at the centre
-      auto apply = [&](double weight, double dep, const Vector2d& at, const Vector2d& dir) {
-        const Vector2d p_f = sled.p + sled.r * at;  // formulation frame
-        const Jacobian jp = k.PointJacobian(path_[i], p_f);
-        const Vector2d v_rel = sled.r.transpose() * (jp * qd - sled.v);
-        const Vector2d along_dir(-dir.y(), dir.x());
-        const double rate = -v_rel.dot(dir), slip = v_rel.dot(along_dir);
-        double elastic = 0;
-        const double fn = weight * ElementForce(sf.law, sf.damping, options_.dissipation,
-                                                options_.unloading_speed, dep, rate, &elastic);
-        elastic *= weight;
-        double ft = 0;
-        if (options_.dissipation && sf.friction > 0)
-          ft = -sf.friction * fn * slip /
-               std::sqrt(slip * slip + options_.slip_speed * options_.slip_speed);
-        const Vector2d force = sled.r * (fn * dir + ft * along_dir);
-        rhs.noalias() += jp.transpose() * force;
-        out->external_force[i] += force;
-        out->power_dissipative += -(fn - elastic) * rate + ft * slip;
-        out->contact_force[c] += fn;
-        out->contact_deflection[c] = std::max(out->contact_deflection[c], dep);
-        out->contact_friction[c] += ft;
-        out->contact_rate[c] = rate;
-      };
-      if (depth > 0 && w > 0) {
-        apply(w, depth, point, sf.normal);
-        f_edge -= slope * sf.law.Energy(depth);
-      }
-      if (edge_depth > 0) {
-        apply(1 - w, edge_depth, edge, edge_normal);
-        f_edge += slope * sf.law.Energy(edge_depth);
-      }
-      if (f_edge != 0) {
-        const Vector2d force = sled.r * (f_edge * sf.tangent);
-        rhs.noalias() += k.PointJacobian(path_[i], sled.p + sled.r * centre).transpose() * force;
-        out->external_force[i] += force;
-      }
+      const SolidTouch touch = SolidContact(sf, centre, r_el, el.a, el.c);
+      if (!(touch.depth > 0)) continue;
+      const Vector2d p_f = sled.p + sled.r * touch.point;  // formulation frame
+      const Jacobian jp = k.PointJacobian(path_[i], p_f);
+      const Vector2d v_rel = sled.r.transpose() * (jp * qd - sled.v);
+      const Vector2d slide(-touch.push.y(), touch.push.x());
+      const double rate = -v_rel.dot(touch.push), slip = v_rel.dot(slide);
+      double elastic = 0;
+      const double fn = ElementForce(sf.law, sf.damping, options_.dissipation,
+                                     options_.unloading_speed, touch.depth, rate, &elastic);
+      double ft = 0;
+      if (options_.dissipation && sf.friction > 0)
+        ft = -sf.friction * fn * slip /
+             std::sqrt(slip * slip + options_.slip_speed * options_.slip_speed);
+      const Vector2d force = sled.r * (fn * touch.push + ft * slide);
+      rhs.noalias() += jp.transpose() * force;
+      out->external_force[i] += force;
+      out->power_dissipative += -(fn - elastic) * rate + ft * slip;
+      out->contact_force[c] = fn;
+      out->contact_deflection[c] = touch.depth;
+      out->contact_friction[c] = ft;
+      out->contact_rate[c] = rate;
     }
     for (std::size_t c = 0; c < env.sphere_contacts.size(); ++c) {
       const SphereContact& sc = env.sphere_contacts[c];
@@ -462,19 +490,8 @@ double OccupantModel::PotentialEnergy(const VectorQ& q) const {
     const Matrix2d r_seg = PitchMatrix(k.theta[i]);
     const Vector2d centre = k.pos[i] + r_seg * Xz(el.centre);
     const Matrix2d r_el = r_seg * PitchMatrix(el.pitch);
-    const Vector2d d = r_el.transpose() * (-sf.normal);
-    const double norm = std::sqrt(el.a * el.a * d.x() * d.x() + el.c * el.c * d.y() * d.y());
-    const Vector2d point =
-        centre + r_el * (Vector2d(el.a * el.a * d.x(), el.c * el.c * d.y()) / norm);
-    const double depth = (sf.origin - point).dot(sf.normal);
-    const double along = (centre - sf.origin).dot(sf.tangent);
-    double slope = 0;
-    const double w = EdgeWeight(sf, along, &slope);
-    if (depth > 0) e += w * sf.law.Energy(depth);
-    Vector2d edge, edge_normal;
-    if (w < 1)
-      e += (1 - w) *
-           sf.law.Energy(EdgeDepth(sf, along, centre, r_el, el.a, el.c, &edge, &edge_normal));
+    const double depth = SolidContact(sf, centre, r_el, el.a, el.c).depth;
+    if (depth > 0) e += sf.law.Energy(depth);
   }
   for (const SphereContact& sc : env.sphere_contacts) {
     const Vector2d pa = k.pos[sc.segment_a] + PitchMatrix(k.theta[sc.segment_a]) * Xz(sc.centre_a);

@@ -45,26 +45,33 @@ struct Damping {
   double viscous = 0;     ///< N·s/m (c0)
 };
 
-/// A flat surface of the sled (sled frame, x-z), bounded along its tangent: the occupant is on
-/// the side of `normal`.
+/// A flat face of the sled (sled frame, x-z), the occupant on the side of `normal`: the front
+/// of a solid that fills everything behind it between `s_min` and `s_max` along its tangent
+/// (a seat back's shell with its top and bottom edges, a pan with its front edge, a floor).
 struct Surface {
   std::string name;
   Eigen::Vector2d origin = Eigen::Vector2d::Zero();    ///< (x, z), m
   Eigen::Vector2d tangent = Eigen::Vector2d::UnitX();  ///< unit; normal = its turn towards −z
   Eigen::Vector2d normal = -Eigen::Vector2d::UnitY();  ///< unit, out of the surface
   double s_min = -1e9, s_max = 1e9;                    ///< extent along the tangent, m
-  /// Past an end of the extent (tested at the ellipse centre, a point fixed to the segment)
-  /// the plane's share w(s) of the contact fades to zero over this distance (smoothstep) and
-  /// the end's edge, a sharp point as the geometry draws it, takes the rest: the energy
-  /// w E(δ_plane) + (1 − w) E(δ_edge) is continuous (δ_edge, the edge's distance inside the
-  /// ellipse, is 0 at its boundary), its tangential gradient acts at the centre, and a loaded
-  /// contact never switches off at an edge. 0: a sharp cut (only for surfaces nothing reaches
-  /// the end of).
-  double edge_ramp = 0;  ///< m
   ForceLaw law;
   Damping damping;
   double friction = 0;  ///< Coulomb coefficient, regularised below `slip_speed`
 };
+
+/// How deep an ellipse (centre, axes rotation r_el, semi-axes a and c; sled frame) is in a
+/// surface's solid: its penetration depth, the shortest push that separates them (the distance
+/// from the centre to the boundary of the solid grown by the ellipse, a C¹ curve of the face,
+/// the end faces and arcs round the corners, so the depth is continuous and the potential
+/// E(depth) smooth). The force on the segment acts along `push` at `point`, the ellipse's
+/// boundary point there (its material point). depth <= 0: apart.
+struct SolidTouch {
+  double depth = 0;
+  Eigen::Vector2d point = Eigen::Vector2d::Zero();
+  Eigen::Vector2d push = Eigen::Vector2d::Zero();
+};
+SolidTouch SolidContact(const Surface& sf, const Eigen::Vector2d& centre,
+                        const Eigen::Matrix2d& r_el, double a, double c);
 
 /// A segment's contact ellipse against a surface.
 struct PlaneContact {

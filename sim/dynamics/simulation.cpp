@@ -86,8 +86,6 @@ Environment BuildEnvironment(const SimulationConfig& config,
     s.normal = Dir(normal_pitch_deg);
     s.s_min = s_min;
     s.s_max = s_max;
-    // Bounded surfaces end in a sharp edge; the plane hands over to it over 1.5 in (model.hpp).
-    if (s_min > -1e8 || s_max < 1e8) s.edge_ramp = 1.5 * kInch;
     s.law = c.law;
     s.damping = c.damping;
     s.friction = c.friction;
@@ -110,9 +108,12 @@ Environment BuildEnvironment(const SimulationConfig& config,
   // The seat of tools/assetgen: the pan rises 5 deg from its rear top edge at z = −15.2 in, 19 in
   // long; the back reclines 15 deg about that edge, 26 in high, 3.5 in below it.
   const Vector2d pivot = In(0, -15.2);
-  const int pan = surface("pan", pivot, 5, 95, -3 * kInch, 19 * kInch, config.pan);
+  // The pan and the back meet at the pivot: each runs on under the other (unbounded there), so
+  // the junction has no edges for the pelvis to find; the pan's front and the back's top edges
+  // are real.
+  const int pan = surface("pan", pivot, 5, 95, -1e9, 19 * kInch, config.pan);
   // The back's tangent points up along it, its normal forward.
-  const int back = surface("back", pivot, 90 + 15, 15, -3.5 * kInch, 26 * kInch, config.back);
+  const int back = surface("back", pivot, 90 + 15, 15, -1e9, 26 * kInch, config.back);
   const int floor = surface("floor", Vector2d::Zero(), 0, 90, -1e9, 1e9, config.floor);
   for (const char* side : {"right_", "left_"}) {
     const std::string s = side;

@@ -292,11 +292,12 @@ TEST(Verification, EllipsoidDropReboundsWithTheSetRestitution) {
   }
 }
 
-// The same massive ellipse thrown at the end of a bounded plane, sliding back over the edge
-// while in contact, without dissipation: the plane's share fades as the centre passes the end
-// (over the 1.5 in the seats use) and the edge (a point) takes the rest. Energy is conserved
-// through it, to RK4's truncation: halving the step shrinks the error by more than 8 (a force
-// that is not the gradient of the blended potential leaves an error that does not shrink).
+// The same massive ellipse thrown at the end of a bounded face, sliding back over the edge while
+// in contact, without dissipation: the depth goes from the edge's arc to the face (the solid's
+// penetration depth). Energy is conserved through it, to RK4's truncation: halving the step
+// shrinks the error by more than 4 (measured 7.7: the depth is C¹ but its curvature jumps where
+// the arc meets a face, which costs RK4 about one order there; a force that is not the gradient
+// of the potential leaves an error that does not shrink at all).
 TEST(Verification, EdgeContactConservesEnergy) {
   const MassivePelvis m;
   const auto& segments = m.segments;
@@ -310,7 +311,6 @@ TEST(Verification, EdgeContactConservesEnergy) {
   top.tangent = Eigen::Vector2d::UnitX();
   top.normal = -Eigen::Vector2d::UnitY();
   top.s_max = -0.02;  // the edge 2 cm behind the centre: the centre is past the end
-  top.edge_ramp = 1.5 * kInch;
   top.law.k1 = 1e10;
   top.law.k3 = 1e13;
   env.surfaces.push_back(top);
@@ -349,7 +349,7 @@ TEST(Verification, EdgeContactConservesEnergy) {
     EXPECT_LT(s.qd[1], 0);  // bounced up
     EXPECT_LT(errors[pass], 1e-5);
   }
-  EXPECT_GT(errors[0] / errors[1], 8);
+  EXPECT_GT(errors[0] / errors[1], 4);
 }
 
 }  // namespace
