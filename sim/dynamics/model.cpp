@@ -64,31 +64,6 @@ double ElementForce(const ForceLaw& law, const Damping& damping, bool dissipatio
   return std::max(0.0, force);
 }
 
-// The point of an axis-aligned ellipse's boundary (semi-axes e0, e1, centred at the origin)
-// closest to a point p, inside or outside: Eberly's bisection on the Lagrange parameter t of
-// x = (e0² y0 / (t + e0²), e1² y1 / (t + e1²)) in the first quadrant, then reflected back.
-Vector2d ClosestOnEllipse(double e0, double e1, const Vector2d& p) {
-  const double tiny = 1e-12 * std::max(e0, e1);
-  const double y0 = std::max(std::abs(p.x()), tiny), y1 = std::max(std::abs(p.y()), tiny);
-  auto excess = [&](double t) {
-    const double r0 = e0 * y0 / (t + e0 * e0), r1 = e1 * y1 / (t + e1 * e1);
-    return r0 * r0 + r1 * r1 - 1;  // decreasing in t
-  };
-  const double m = std::min(e0, e1);
-  double lo = -m * m, hi = std::max(e0, e1) * std::hypot(y0, y1);  // excess(lo+) > 0 > excess(hi)
-  if (excess(0) <= 0)
-    hi = 0;
-  else
-    lo = 0;
-  for (int i = 0; i < 64; ++i) {
-    const double t = 0.5 * (lo + hi);
-    (excess(t) > 0 ? lo : hi) = t;
-  }
-  const double t = 0.5 * (lo + hi);
-  return {std::copysign(e0 * e0 * y0 / (t + e0 * e0), p.x()),
-          std::copysign(e1 * e1 * y1 / (t + e1 * e1), p.y())};
-}
-
 }  // namespace
 
 SolidTouch SolidContact(const Surface& sf, const Eigen::Vector2d& centre,
@@ -127,47 +102,37 @@ SolidTouch SolidContact(const Surface& sf, const Eigen::Vector2d& centre,
   }
   for (int k = 0; k < count; ++k) {
     const End& e = ends[k];
-    const Vector2d local = r_el.transpose() * (e.corner - centre);
-    const bool inside = local.x() * local.x() / (a * a) + local.y() * local.y() / (c * c) < 1;
-    auto push = [&](double phi) { return Vector2d(std::cos(phi) * n + std::sin(phi) * e.nu); };
-    auto f = [&](double phi) {
-      const Vector2d u = push(phi);
+    // Pushes along the arc from n (w = 0) to the end's face (w = 1), without trigonometry.
+    auto push = [&](double w) { return Vector2d(((1 - w) * n + w * e.nu).normalized()); };
+    auto f = [&](double w) {
+      const Vector2d u = push(w);
       return (e.corner - centre).dot(u) + reach(-u);
     };
-    constexpr double kQuarter = 1.5707963267948966;
-    if (!inside) {
-      // Outside, the arc's least f is −(the corner's distance to the ellipse), at its closest
-      // point (unique outside a convex shape), if that point's normal is one of the corner's.
-      const Vector2d closest = ClosestOnEllipse(a, c, local);
-      const Vector2d u =
-          -(r_el * Vector2d(closest.x() / (a * a), closest.y() / (c * c))).normalized();
-      if (u.dot(n) >= 0 && u.dot(e.nu) >= 0)
-        return {-(closest - local).norm(), Vector2d::Zero(), u};
-      continue;
-    }
-    // Inside, the corner may lie on either side of the ellipse's medial axis: minimise f over
-    // the arc itself (8 samples, then golden section on the best bracket).
-    constexpr int kSamples = 8;
+    // The arc's least f: f can have two local minima on it (the ellipse's reach has two, one
+    // per minor-axis direction), so neither the corner's closest point on the ellipse nor a
+    // local search from one end will do: 12 samples, then golden section on the best bracket.
+    constexpr int kSamples = 12;
     int at = 0;
     double lowest = std::numeric_limits<double>::infinity();
     for (int i = 0; i <= kSamples; ++i) {
-      const double v = f(kQuarter * i / kSamples);
+      const double v = f(static_cast<double>(i) / kSamples);
       if (v < lowest) lowest = v, at = i;
     }
-    double lo = kQuarter * std::max(0, at - 1) / kSamples;
-    double hi = kQuarter * std::min(kSamples, at + 1) / kSamples;
+    double lo = static_cast<double>(std::max(0, at - 1)) / kSamples;
+    double hi = static_cast<double>(std::min(kSamples, at + 1)) / kSamples;
     constexpr double kGolden = 0.6180339887498949;
     double x1 = hi - kGolden * (hi - lo), x2 = lo + kGolden * (hi - lo);
     double f1 = f(x1), f2 = f(x2);
-    for (int i = 0; i < 26; ++i) {  // the bracket shrinks to 1e-6 rad
+    for (int i = 0; i < 24; ++i) {  // the bracket shrinks to 2e-6
       if (f1 < f2) {
         hi = x2, x2 = x1, f2 = f1, x1 = hi - kGolden * (hi - lo), f1 = f(x1);
       } else {
         lo = x1, x1 = x2, f1 = f2, x2 = lo + kGolden * (hi - lo), f2 = f(x2);
       }
     }
-    const double phi = 0.5 * (lo + hi), v = f(phi);
-    if (v < best.depth) best = {v, support(-push(phi)), push(phi)};
+    const double w = 0.5 * (lo + hi), v = f(w);
+    if (v <= 0) return {v, Vector2d::Zero(), push(w)};  // apart round the corner
+    if (v < best.depth) best = {v, support(-push(w)), push(w)};
   }
   return best;
 }
