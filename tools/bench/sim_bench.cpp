@@ -38,6 +38,6 @@ int main(int argc, char** argv) {
       "FAR 25.562 Test 2, 200 ms at 0.1 ms RK4, %zu channel samples: median %.3f s, min %.3f s, "
       "max %.3f s over %d runs (goal 1 s on one core)\n"
       "  of which settling (3 x %.0f ms of relaxation into the seat): median %.3f s\n",
-      samples, seconds[seconds.size() / 2], seconds.front(), seconds.back(), runs,
-      c.settle * 1000, settling[settling.size() / 2]);
+      samples, seconds[seconds.size() / 2], seconds.front(), seconds.back(), runs, c.settle * 1000,
+      settling[settling.size() / 2]);
 }
