@@ -392,9 +392,9 @@ Posture ReadPosture(const ConfigReader& r, const YAML::Node& node, const std::st
   if (!node.IsScalar()) r.Fail(node, "posture must be a pose CSV file name");
   std::filesystem::path file = node.Scalar();
   if (file.is_relative()) file = std::filesystem::path(config).parent_path() / file;
-  const PoseTrack track = ReadPoseCsv(file);
-  // The line of a segment's first row, for messages.
   const std::string text = ReadTextFile(file.string());
+  const PoseTrack track = ParsePoseCsv(text, file.string());
+  // The line of a segment's first row, for messages.
   auto line_of = [&](const std::string& segment) {
     int found = 0, column = -1;
     ForEachCsvRow(text, [&](int line, const std::vector<std::string_view>& fields) {

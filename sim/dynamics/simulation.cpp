@@ -210,6 +210,10 @@ Environment BuildEnvironment(const SimulationConfig& config,
   return env;
 }
 
+bool IsStructureAhead(const std::string& surface) {
+  return surface == "seat_ahead" || surface == "bulkhead";
+}
+
 std::vector<std::pair<std::string, double>> OverlapsAhead(const SimulationConfig& config) {
   std::vector<std::pair<std::string, double>> out;
   if (config.front == FrontKind::kNone) return out;
@@ -222,8 +226,7 @@ std::vector<std::pair<std::string, double>> OverlapsAhead(const SimulationConfig
   const Environment& env = model.environment();
   for (std::size_t i = 0; i < env.contacts.size(); ++i) {
     const PlaneContact& pc = env.contacts[i];
-    const std::string& surface = env.surfaces[pc.surface].name;
-    if ((surface == "seat_ahead" || surface == "bulkhead") && e.contact_force[i] > 0) {
+    if (IsStructureAhead(env.surfaces[pc.surface].name) && e.contact_force[i] > 0) {
       const SegmentData& seg = config.occupant[pc.segment];
       out.emplace_back(seg.name + " " + seg.ellipses[pc.ellipse].name, e.contact_deflection[i]);
     }
@@ -511,9 +514,7 @@ RunResult Simulate(const SimulationConfig& config, const std::function<void(doub
       const PlaneContact& pc = env.contacts[i];
       const std::string& sname = env.surfaces[pc.surface].name;
       record(&r.head_strike,
-             pc.segment == head && e.contact_force[i] > 0 &&
-                 (sname == "seat_ahead" || sname == "bulkhead"),
-             sname);
+             pc.segment == head && e.contact_force[i] > 0 && IsStructureAhead(sname), sname);
     }
     for (std::size_t i = 0; i < env.sphere_contacts.size(); ++i)
       record(&r.head_knee, e.sphere_force[i] > 0 && env.sphere_contacts[i].segment_a == head,

@@ -71,6 +71,10 @@ struct SimulationConfig {
 Environment BuildEnvironment(const SimulationConfig& config,
                              const std::vector<SegmentData>& segments);
 
+/// Whether a surface of BuildEnvironment is the structure ahead (the seat back or bulkhead a
+/// head strike is counted on).
+bool IsStructureAhead(const std::string& surface);
+
 /// The occupant's contacts with the structure ahead that are already loaded in the requested
 /// posture (a row pitch too short for the seated occupant), as "segment ellipse" and depth (m).
 std::vector<std::pair<std::string, double>> OverlapsAhead(const SimulationConfig& config);
