@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 #include <string>
 
 namespace crashreel::test {
@@ -33,6 +34,13 @@ std::filesystem::path WriteFile(const std::filesystem::path& dir, std::string_vi
   std::ofstream out(path, std::ios::binary);
   out << text;
   return path;
+}
+
+std::string Slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 }  // namespace crashreel::test

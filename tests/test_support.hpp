@@ -14,5 +14,7 @@ std::filesystem::path ScratchDir(std::string_view name);
 /// Writes `text` to `dir/name` and returns the path.
 std::filesystem::path WriteFile(const std::filesystem::path& dir, std::string_view name,
                                 std::string_view text);
+/// A file's bytes ("" when it cannot be read, so a comparison fails rather than throws).
+std::string Slurp(const std::filesystem::path& path);
 
 }  // namespace crashreel::test

@@ -31,12 +31,7 @@ const std::vector<std::string> kSegments = {"head",         "neck",           "u
                                             "left_forearm", "right_forearm",  "left_thigh",
                                             "right_thigh",  "left_lower_leg", "right_lower_leg"};
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::Slurp;
 
 TEST(Assets, CheckedInFilesAreWhatTheGeneratorMakes) {
   const fs::path fresh = test::ScratchDir("assets_fresh");

@@ -24,12 +24,7 @@ namespace fs = std::filesystem;
 using test::Cli;
 using test::Result;
 
-std::string Slurp(const fs::path& path) {
-  std::ifstream f(path);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using test::Slurp;
 
 TEST(CliSimulate, WritesARunThatReadsBackAndRenders) {
   const auto dir = test::ScratchDir("cli_simulate");
