@@ -608,7 +608,12 @@ C3dFile ParseC3d(std::string_view bytes, const std::string& file, const C3dOptio
   const auto time =
       l.frames > 0 ? TimeBase::Uniform(t0, period, l.frames) : std::make_shared<const TimeBase>();
   run.points.resize(l.points);
+  // All the positions in one mapping (see sim/kinematics/bulk_memory.hpp: page faults, not
+  // decoding, were most of the time of a long file).
+  const auto arena = std::make_shared<BulkArena>(
+      l.points * (l.frames * sizeof(Eigen::Vector3d) + alignof(Eigen::Vector3d)));
   for (std::size_t i = 0; i < l.points; ++i) {
+    run.points[i].positions = PointPositions(BulkAllocator<Eigen::Vector3d>(arena));
     run.points[i].name = labels[i];
     run.points[i].source = file + " point " + std::to_string(i + 1);
     run.points[i].time = time;

@@ -1045,7 +1045,7 @@ class Reader {
   std::map<std::string, SegmentTrack> long_tracks_;
   std::vector<std::string> segment_order_;
   std::vector<std::vector<double>> channel_values_;
-  std::vector<std::vector<Eigen::Vector3d>> point_values_;
+  std::vector<PointPositions> point_values_;
   std::vector<std::shared_ptr<const TimeBase>> channel_bases_, point_bases_;
 };
 

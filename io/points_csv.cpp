@@ -49,7 +49,7 @@ Column ParseColumn(std::string_view raw, const std::string& file, int line) {
 
 struct Building {
   std::vector<double> times;
-  std::vector<Eigen::Vector3d> positions;
+  PointPositions positions;
   int last_line = 0;
 };
 

@@ -135,7 +135,7 @@ TrcFile ParseTrc(std::string_view text, const std::string& file) {
   const std::size_t markers = labels.size();
   const std::size_t cells_per_row = 2 + 3 * markers;
   std::vector<double> times;
-  std::vector<std::vector<Eigen::Vector3d>> positions(markers);
+  std::vector<PointPositions> positions(markers);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   int previous_line = 0;
   for (std::size_t l = 4; l < lines.size(); ++l) {

@@ -20,6 +20,7 @@
 #include <string_view>
 #include <vector>
 
+#include "sim/kinematics/bulk_memory.hpp"
 #include "sim/kinematics/pose_track.hpp"
 #include "sim/kinematics/units.hpp"
 
@@ -65,11 +66,15 @@ struct Channel {
 };
 
 /// A named 3-D trajectory (metres, in `frame`); a sample with a NaN coordinate is a gap.
+/// Positions of a point track: a std::vector, whose memory a reader of many long tracks may take
+/// from one BulkArena.
+using PointPositions = std::vector<Eigen::Vector3d, BulkAllocator<Eigen::Vector3d>>;
+
 struct PointTrack {
   std::string name;
   std::string source;
   std::shared_ptr<const TimeBase> time;
-  std::vector<Eigen::Vector3d> positions;
+  PointPositions positions;
 
   bool Valid(std::size_t k) const { return positions[k].allFinite(); }
   /// Position at t, linear between valid neighbouring samples; nullopt in a gap or outside the

@@ -1,6 +1,6 @@
 // Loading a 10-minute, 200-marker C3D file (100 Hz: 60,000 frames) with crashreel's reader,
-// against reading the same file's bytes into memory, measured in the same run: medians of
-// several runs, float and integer storage, Intel and DEC processors. Also the memory of the
+// against reading the same file's bytes (through a 1 MiB buffer), measured in the same run: medians
+// of several runs, float and integer storage, Intel and DEC processors. Also the memory of the
 // points (Eigen::Vector3d per sample) and the process's peak resident size.
 //   build/crashreel-c3d-bench [DIR [RUNS]]   (files written to DIR, default /tmp, then removed)
 #include <sys/resource.h>
@@ -55,13 +55,18 @@ Timing Median(int runs, F&& f) {
   return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
 }
 
+// The file's bytes read through one 1 MiB buffer (the cost of the I/O alone, from the page
+// cache: no memory to fault in), summed so that the reads cannot be left out.
 std::size_t ReadBytes(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
-  in.seekg(0, std::ios::end);
-  std::string bytes(static_cast<std::size_t>(in.tellg()), '\0');
-  in.seekg(0);
-  in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  return bytes.size();
+  std::vector<char> buffer(std::size_t{1} << 20);
+  std::size_t sum = 0;
+  while (in.read(buffer.data(), static_cast<std::streamsize>(buffer.size())) || in.gcount() > 0) {
+    const auto n = static_cast<std::size_t>(in.gcount());
+    for (std::size_t i = 0; i < n; i += 4096) sum += static_cast<unsigned char>(buffer[i]);
+    sum += n;
+  }
+  return sum;
 }
 
 double PeakRssMb() {
@@ -109,8 +114,21 @@ int main(int argc, char** argv) {
         m[k] = Eigen::Vector3d::Constant(static_cast<double>(k));
     }
   });
-  std::printf("  allocate and fill the points' memory: %.0f ms (cpu %.0f)\n", alloc.wall_ms,
-              alloc.cpu_ms);
+  // The same memory as ReadC3d takes it: one BulkArena (huge pages where the kernel gives them).
+  const Timing bulk = Median(runs, [&] {
+    const auto arena = std::make_shared<BulkArena>(markers * frames * sizeof(Eigen::Vector3d));
+    std::vector<PointPositions> memory(markers);
+    for (auto& m : memory) {
+      m = PointPositions(BulkAllocator<Eigen::Vector3d>(arena));
+      m.resize(frames);
+      for (std::size_t k = 0; k < frames; ++k)
+        m[k] = Eigen::Vector3d::Constant(static_cast<double>(k));
+    }
+  });
+  std::printf(
+      "  allocate and fill the points' memory: a vector per marker %.0f ms (cpu %.0f), one "
+      "BulkArena %.0f ms (cpu %.0f)\n",
+      alloc.wall_ms, alloc.cpu_ms, bulk.wall_ms, bulk.cpu_ms);
   struct Case {
     const char* name;
     C3dProcessor processor;
