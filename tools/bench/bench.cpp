@@ -35,7 +35,6 @@
 // Output: tables on stdout, job-a.py's own summary line, then one machine-readable line per
 // figure ("bench: name=value"). Progress on stderr. Exit code 0 when every run succeeded.
 #include <fcntl.h>
-#include <malloc.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -67,6 +66,7 @@
 #include "render/renderer.hpp"
 #include "render/scene.hpp"
 #include "sim/kinematics/error.hpp"
+#include "tools/crashreel/heap.hpp"
 
 namespace crashreel::bench {
 namespace {
@@ -830,11 +830,9 @@ struct Xvfb {
 
 int Main(int argc, char** argv) {
   const Options opt = ParseOptions(argc, argv);
-  // As crashreel's main (rendering-notes.md): without it llvmpipe's per-frame buffers are
-  // handed back to the kernel and faulted in again, and the children would not compare.
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  mallopt(M_TOP_PAD, 64 << 20);
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  // As crashreel's main: without it llvmpipe's per-frame buffers are handed back to the kernel
+  // and faulted in again, and the children would not compare.
+  ConfigureHeap();
   if (opt.child == "stages") return StagesChild(opt);
   if (opt.child == "encode") return EncodeChild(opt);
 

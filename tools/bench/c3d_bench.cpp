@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "io/c3d.hpp"
+#include "tools/crashreel/heap.hpp"
 
 namespace {
 
@@ -78,6 +79,7 @@ double PeakRssMb() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  crashreel::ConfigureHeap();  // as crashreel's main, so that the reads compare
   const std::filesystem::path dir = argc > 1 ? argv[1] : "/tmp";
   const std::size_t markers = 200, frames = 60000;
   const double rate = 100;

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "io/iso_mme.hpp"
+#include "tools/crashreel/heap.hpp"
 
 namespace {
 
@@ -53,6 +54,7 @@ std::string Slurp(const fs::path& p) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  crashreel::ConfigureHeap();  // as crashreel's main, so that the reads compare
   const fs::path dir =
       argc > 1 ? fs::path(argv[1]) : fs::temp_directory_path() / "crashreel-import-bench";
   constexpr int kChannels = 100;
