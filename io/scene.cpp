@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <charconv>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -294,7 +295,7 @@ SceneSpec LoadScene(const std::filesystem::path& path) {
   r.ForEach(
       r.root(), "the scene",
       {"poses", "sled", "occupant", "units", "objects", "seat2", "view", "camera", "output",
-       "overlay", "points", "segments_from_markers", "traces", "model", "panel"},
+       "overlay", "points", "segments_from_markers", "traces", "belts", "model", "panel"},
       [&](const std::string& key, const YAML::Node& value) {
         if (key == "poses") {
           scene.poses = ParseRunSource(r, value, "poses");
@@ -331,7 +332,8 @@ SceneSpec LoadScene(const std::filesystem::path& path) {
                   scene.view.background = r.Color(v, "view.background");
               });
         } else if (key == "camera" || key == "seat2" || key == "points" ||
-                   key == "segments_from_markers" || key == "traces" || key == "panel") {
+                   key == "segments_from_markers" || key == "traces" || key == "belts" ||
+                   key == "panel") {
           // Lengths in these are read after `units` is known.
         } else if (key == "output") {
           r.ForEach(value, "output", {"size", "fps", "slowdown", "crf", "preset", "antialias"},
@@ -490,6 +492,79 @@ SceneSpec LoadScene(const std::filesystem::path& path) {
       if (!t.marker.empty() && item["point"].IsDefined())
         r.Fail(item["point"], "traces.point is a point of a segment: a marker needs none");
       scene.traces.push_back(t);
+    }
+  }
+  if (const YAML::Node belts = r.root()["belts"]; belts.IsDefined()) {
+    if (!belts.IsSequence())
+      r.Fail(belts, "belts must be a list of { name, path, width, color, tension, tension_full }");
+    for (const YAML::Node& item : belts) {
+      BeltSpec b;
+      b.line = Reader::Line(item);
+      r.ForEach(
+          item, "belts entry", {"name", "path", "width", "color", "tension", "tension_full"},
+          [&](const std::string& k, const YAML::Node& v) {
+            if (k == "name") {
+              b.name = r.String(v, "belts.name");
+            } else if (k == "path") {
+              if (!v.IsSequence() || v.size() < 2)
+                r.Fail(v,
+                       "belts.path must be a list of two or more points: { sled: [x, y, z] }, "
+                       "{ ground: [x, y, z] } or { segment: NAME, point: [x, y, z] }");
+              for (const YAML::Node& pv : v) {
+                BeltSpec::PathPoint pp;
+                pp.line = Reader::Line(pv);
+                int kinds = 0;
+                r.ForEach(pv, "belts.path point", {"sled", "ground", "segment", "point"},
+                          [&](const std::string& pk, const YAML::Node& pn) {
+                            if (pk == "sled" || pk == "ground") {
+                              ++kinds;
+                              pp.on = pk == "sled" ? BeltSpec::PathPoint::On::kSled
+                                                   : BeltSpec::PathPoint::On::kGround;
+                              pp.point = r.Vector<3>(pn, "belts.path." + pk, "[x, y, z]") * unit;
+                            } else if (pk == "segment") {
+                              ++kinds;
+                              pp.on = BeltSpec::PathPoint::On::kSegment;
+                              pp.segment = r.String(pn, "belts.path.segment");
+                            } else {
+                              pp.point = r.Vector<3>(pn, "belts.path.point", "[x, y, z]") * unit;
+                            }
+                          });
+                if (kinds != 1)
+                  r.Fail(pv,
+                         "a belts.path point is one of { sled: [x, y, z] }, { ground: [x, y, z] } "
+                         "or { segment: NAME, point: [x, y, z] }");
+                if (pp.on != BeltSpec::PathPoint::On::kSegment && pv["point"].IsDefined())
+                  r.Fail(pv["point"], "belts.path.point goes with segment:, not with an anchor");
+                b.path.push_back(pp);
+              }
+            } else if (k == "width") {
+              b.width = r.Positive(v, "belts.width") * unit;
+            } else if (k == "color") {
+              b.color = r.Color(v, "belts.color");
+            } else if (k == "tension") {
+              b.tension = r.String(v, "belts.tension");
+            } else {
+              // A force: a number in newtons, or "3000 lbf".
+              const std::string text = r.String(v, "belts.tension_full");
+              double value = 0;
+              const char* end = text.data() + text.size();
+              const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+              std::string unit_name(ptr, end);
+              unit_name.erase(0, unit_name.find_first_not_of(' '));
+              const auto u = unit_name.empty() ? std::optional<Unit>(Unit{Quantity::kForce, 1})
+                                               : ParseUnit(unit_name);
+              if (ec != std::errc() || !(value > 0) || !u || u->quantity != Quantity::kForce)
+                r.Fail(v,
+                       "belts.tension_full must be a positive force: newtons, or a number and "
+                       "a unit such as '3000 lbf' or '12 kN'");
+              b.tension_full = value * u->to_si;
+            }
+          });
+      if (b.path.empty()) r.Fail(item, "a belts entry needs path:");
+      if (b.tension_full && b.tension.empty())
+        r.Fail(item["tension_full"], "belts.tension_full goes with tension: (a channel name)");
+      if (b.name.empty()) b.name = "belt " + std::to_string(scene.belts.size() + 1);
+      scene.belts.push_back(std::move(b));
     }
   }
   if (const YAML::Node panel = r.root()["panel"]; panel.IsDefined()) {

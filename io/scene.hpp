@@ -181,6 +181,25 @@ struct TraceSpec {
   int line = 0;
 };
 
+/// A belt's webbing (`belts:` entries): a band along a path of anchors (`sled: [x, y, z]` or
+/// `ground: [x, y, z]`) and points on segments (`{ segment, point }`), optionally coloured by a
+/// tension channel of the run (`tension:`, full red at `tension_full`, default its peak).
+struct BeltSpec {
+  struct PathPoint {
+    enum class On { kSled, kGround, kSegment } on = On::kSled;
+    std::string segment;
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< metres
+    int line = 0;
+  };
+  std::string name;
+  std::vector<PathPoint> path;
+  double width = 0.0508;  ///< m (2 in, the usual webbing)
+  Eigen::Vector3f color{0.23f, 0.35f, 0.55f};
+  std::string tension;                 ///< channel name; empty: plain colour
+  std::optional<double> tension_full;  ///< N
+  int line = 0;
+};
+
 /// One plot of the panel: channels of the scene's run (crashreel names: head_ar, lumbar_fz...).
 struct PanelPlotSpec {
   std::vector<std::string> channels;
@@ -215,6 +234,7 @@ struct SceneSpec {
   std::optional<PointsSpec> points;
   std::vector<MarkerSegmentSpec> segments_from_markers;
   std::vector<TraceSpec> traces;
+  std::vector<BeltSpec> belts;
   std::optional<PanelSpec> panel;
   std::vector<ObjectSpec> objects;
   std::optional<Seat2Spec> seat2;

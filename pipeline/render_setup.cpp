@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "io/run_file.hpp"
+#include "io/text.hpp"
 #include "pipeline/plots.hpp"
 #include "render/framing.hpp"
 #include "sim/kinematics/error.hpp"
@@ -92,11 +93,12 @@ std::vector<double> Ticks(double lo, double hi, double spacing) {
   return ticks;
 }
 
-// The run whose channels the panel plots: panel.source, else the run of `poses:`, else (a pose
-// file without channels) the channels.csv of the run folder it lies in.
-crashreel::Run PanelRun(const LoadedScene& scene) {
+// The run whose channels the panel plots or belts are coloured by: `source` (panel.source),
+// else the run of `poses:`, else (a pose file without channels) the channels.csv of the run
+// folder it lies in.
+crashreel::Run ChannelRun(const LoadedScene& scene, const std::optional<RunSourceSpec>& source,
+                          int line) {
   const SceneSpec& spec = scene.spec;
-  const PanelSpec& p = *spec.panel;
   auto read = [&](const RunSourceSpec& src) {
     RunFileOptions o;
     o.format = src.format;
@@ -110,14 +112,14 @@ crashreel::Run PanelRun(const LoadedScene& scene) {
       throw;
     }
   };
-  if (p.source) return read(*p.source);
+  if (source) return read(*source);
   if (!scene.run.channels.empty()) return scene.run;
   const std::filesystem::path beside = spec.poses.file.parent_path() / "channels.csv";
   std::error_code ec;
   if (!std::filesystem::is_directory(spec.poses.file, ec) && std::filesystem::exists(beside, ec)) {
     RunSourceSpec src;
     src.file = beside;
-    src.line = p.line;
+    src.line = line;
     return read(src);
   }
   return scene.run;
@@ -267,6 +269,35 @@ RenderSetup PrepareRender(const LoadedScene& scene) {
     }
   }
 
+  // Belts coloured by tension: the channel from the run (or its folder's channels.csv).
+  std::optional<crashreel::Run> belt_channels;
+  for (std::size_t i = 0; i < spec.belts.size(); ++i) {
+    const BeltSpec& b = spec.belts[i];
+    if (b.tension.empty()) continue;
+    if (!belt_channels) belt_channels = ChannelRun(scene, std::nullopt, b.line);
+    const Channel* c = belt_channels->FindChannel(b.tension);
+    if (!c) {
+      std::vector<std::string_view> names;
+      for (const Channel& ch : belt_channels->channels) names.push_back(ch.name);
+      throw Error(spec.file.string(), b.line,
+                  "belts.tension: the run has no channel '" + b.tension + "'" +
+                      (names.empty() ? std::string(" (it holds no channels)")
+                                     : "; " + OneOfMessage("belts.tension", b.tension, names)));
+    }
+    if (c->quantity != Quantity::kForce)
+      throw Error(spec.file.string(), b.line,
+                  "belts.tension: channel '" + b.tension + "' is not a force (" +
+                      (c->unit_of_origin.empty() ? std::string("no unit") : c->unit_of_origin) +
+                      ")");
+    render::Belt& belt = setup.model.belts.at(i);
+    belt.tension_time = c->time;
+    belt.tension = c->values;
+    double peak = 0;
+    for (double v : c->values)
+      if (std::isfinite(v)) peak = std::max(peak, v);
+    belt.tension_full = b.tension_full.value_or(peak);
+  }
+
   // The plot panel beside (or below) the view: the view's aspect frames the camera.
   setup.view_area = {0, 0, static_cast<double>(spec.output.width),
                      static_cast<double>(spec.output.height)};
@@ -288,7 +319,7 @@ RenderSetup PrepareRender(const LoadedScene& scene) {
                   "panel: a " + std::to_string(spec.output.width) + "x" +
                       std::to_string(spec.output.height) + " frame is too small for the view and " +
                       std::to_string(p.plots.size()) + " plots");
-    const crashreel::Run channels = PanelRun(scene);
+    const crashreel::Run channels = ChannelRun(scene, p.source, p.line);
     for (const PanelPlotSpec& ps : p.plots) {
       ChannelPlotSpec c;
       c.channels = ps.channels;

@@ -337,6 +337,40 @@ LoadedScene LoadSceneFiles(SceneSpec spec_in) {
     }
     model.traces.push_back(trace);
   }
+  // Belts: anchors and body points (tension colours come with the run's channels, in
+  // render_setup).
+  for (const BeltSpec& b : spec.belts) {
+    render::Belt belt;
+    belt.name = b.name;
+    belt.width = b.width;
+    belt.color = b.color;
+    for (const BeltSpec::PathPoint& pp : b.path) {
+      render::BeltPoint point;
+      point.point = pp.point;
+      switch (pp.on) {
+        case BeltSpec::PathPoint::On::kSled:
+          point.anchor = render::Anchor::kSled;
+          break;
+        case BeltSpec::PathPoint::On::kGround:
+          point.anchor = render::Anchor::kGround;
+          break;
+        case BeltSpec::PathPoint::On::kSegment:
+          if (!model.poses.Find(pp.segment)) {
+            std::vector<std::string_view> names(model.poses.order.begin(), model.poses.order.end());
+            throw Error(
+                spec.file.string(), pp.line,
+                "belts.path.segment: the run has no segment '" + pp.segment + "'" +
+                    (names.empty() ? std::string(" (it holds no segment poses)")
+                                   : "; " + OneOfMessage("belts.path.segment", pp.segment, names)));
+          }
+          point.anchor = render::Anchor::kSegment;
+          point.segment = pp.segment;
+          break;
+      }
+      belt.path.push_back(point);
+    }
+    model.belts.push_back(std::move(belt));
+  }
   for (const ObjectSpec& object : spec.objects) {
     model.bodies.push_back(
         {object.name,

@@ -94,7 +94,107 @@ DrawList BuildDrawList(const Model& model, double t, Frame frame, const Camera& 
   for (const Trace& trace : model.traces)
     for (Polyline& line : TracePolylines(model, trace, t, frame))
       list.polylines.push_back(std::move(line));
+  for (const Belt& belt : model.belts) {
+    Band band = BeltBand(model, belt, t, frame);
+    if (band.positions.size() < 4) continue;
+    if (style.mode == Mode::kShaded) {
+      list.bands.push_back(std::move(band));
+      continue;
+    }
+    // Wireframe and hidden-line: the webbing's outline, its two edges joined at the ends.
+    Polyline outline;
+    for (std::size_t i = 0; i < band.positions.size(); i += 2)
+      outline.points.push_back(band.positions[i]);
+    for (std::size_t i = band.positions.size(); i >= 2; i -= 2)
+      outline.points.push_back(band.positions[i - 1]);
+    outline.points.push_back(band.positions[0]);
+    outline.color = band.color;
+    outline.width = 1;
+    list.polylines.push_back(std::move(outline));
+  }
   return list;
+}
+
+Eigen::Vector3f BeltColor(const Belt& belt, double t) {
+  if (!belt.tension_time || belt.tension.empty() || !(belt.tension_full > 0)) return belt.color;
+  const std::vector<double>& times = belt.tension_time->times;
+  const auto it = std::lower_bound(times.begin(), times.end(), t);
+  double force;
+  if (it == times.begin()) {
+    force = belt.tension.front();
+  } else if (it == times.end()) {
+    force = belt.tension.back();
+  } else {
+    const auto k = static_cast<std::size_t>(it - times.begin());
+    const double s = (t - times[k - 1]) / (times[k] - times[k - 1]);
+    force = belt.tension[k - 1] + s * (belt.tension[k] - belt.tension[k - 1]);
+  }
+  if (!std::isfinite(force)) force = 0;
+  const auto s = static_cast<float>(std::clamp(force / belt.tension_full, 0.0, 1.0));
+  return (1 - s) * belt.color + s * Eigen::Vector3f(0.85f, 0.08f, 0.05f);
+}
+
+Band BeltBand(const Model& model, const Belt& belt, double t, Frame frame) {
+  Band band;
+  band.color = BeltColor(belt, t);
+  const std::size_t n = belt.path.size();
+  if (n < 2) return band;
+  std::vector<Eigen::Vector3d> at(n), normal(n, Eigen::Vector3d::Zero());
+  std::vector<bool> has_normal(n, false);
+  for (std::size_t i = 0; i < n; ++i) {
+    const BeltPoint& bp = belt.path[i];
+    Body body;
+    body.anchor = bp.anchor;
+    body.segment = bp.segment;
+    body.offset.p = bp.point;
+    at[i] = model.BodyPose(body, t, frame).p;
+    if (bp.anchor == Anchor::kSegment && bp.point.norm() > 1e-9) {
+      body.offset.p.setZero();
+      normal[i] = (at[i] - model.BodyPose(body, t, frame).p).normalized();
+      has_normal[i] = true;
+    }
+  }
+  // Anchors take the normal of the nearest body point along the path; a path without one lies
+  // with its face to the sled's y axis.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (has_normal[i]) continue;
+    std::size_t best = n;
+    for (std::size_t j = 0; j < n; ++j)
+      if (has_normal[j] &&
+          (best == n || (j > i ? j - i : i - j) < (best > i ? best - i : i - best)))
+        best = j;
+    if (best < n) {
+      normal[i] = normal[best];
+    } else {
+      Body sled;  // the sled's y axis in `frame`
+      sled.anchor = Anchor::kSled;
+      normal[i] = model.BodyPose(sled, t, frame).q * Eigen::Vector3d::UnitY();
+    }
+  }
+  const double half = belt.width / 2;
+  Eigen::Vector3d previous_side = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d from = at[i > 0 ? i - 1 : 0], to = at[i + 1 < n ? i + 1 : n - 1];
+    Eigen::Vector3d tangent = to - from;
+    if (tangent.norm() < 1e-12) tangent = Eigen::Vector3d::UnitX();
+    tangent.normalize();
+    Eigen::Vector3d side = tangent.cross(normal[i]);
+    // A normal along the path (the webbing leaving the body straight out) gives no side: take
+    // the sled's y, then its x.
+    for (const Eigen::Vector3d& fallback :
+         {Eigen::Vector3d(Eigen::Vector3d::UnitY()), Eigen::Vector3d(Eigen::Vector3d::UnitX())})
+      if (side.norm() < 1e-6) side = tangent.cross(fallback);
+    side.normalize();
+    if (i > 0 && side.dot(previous_side) < 0) side = -side;  // no twist between points
+    previous_side = side;
+    Eigen::Vector3d face = side.cross(tangent);
+    if (face.dot(normal[i]) < 0) face = -face;
+    for (double sign : {-1.0, 1.0}) {
+      band.positions.push_back((at[i] + sign * half * side).cast<float>());
+      band.normals.push_back(face.cast<float>());
+    }
+  }
+  return band;
 }
 
 std::vector<Polyline> TracePolylines(const Model& model, const Trace& trace, double t,

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,6 +52,27 @@ struct Trace {
   float width = 2;  ///< pixels at 720p lines (scaled with the frame as lines are)
 };
 
+/// A point of a belt's path: an anchor on the sled or the ground, or a point fixed in a segment
+/// (where the webbing lies on the body).
+struct BeltPoint {
+  Anchor anchor = Anchor::kSled;                    ///< kSled, kGround or kSegment
+  std::string segment;                              ///< for kSegment
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< metres, in the anchor's frame
+};
+
+/// Webbing (`belts:`): a band of `width` along a path of anchors and body points, its face
+/// against the body. Colour: `color`, or, with a tension channel, from `color` (slack) to red
+/// at `tension_full`.
+struct Belt {
+  std::string name;
+  std::vector<BeltPoint> path;
+  double width = 0.05;  ///< m
+  Eigen::Vector3f color{0.23f, 0.35f, 0.55f};
+  std::shared_ptr<const TimeBase> tension_time;  ///< empty: no tension colouring
+  std::vector<double> tension;                   ///< N, at tension_time
+  double tension_full = 0;                       ///< N: the tension drawn full red
+};
+
 /// Bodies plus the motion that drives them. Occupant poses are in the sled frame; the sled
 /// track (optional) is the sled frame in the ground frame.
 struct Model {
@@ -60,6 +82,7 @@ struct Model {
   std::vector<PointTrack> points;
   Frame points_frame = Frame::kSled;  ///< the frame point coordinates are given in
   std::vector<Trace> traces;
+  std::vector<Belt> belts;
 
   /// X_FrameGeometry of a body at time t (seconds).
   Pose BodyPose(const Body& body, double t, Frame frame) const;
@@ -89,9 +112,18 @@ struct Polyline {
   float width = 2;  ///< pixels at 720p
 };
 
+/// A lit surface given in the frame the camera rides (metres): a triangle strip of vertex
+/// pairs, with a normal per vertex (belts' webbing).
+struct Band {
+  std::vector<Eigen::Vector3f> positions;
+  std::vector<Eigen::Vector3f> normals;
+  Eigen::Vector3f color;
+};
+
 struct DrawList {
   std::vector<DrawItem> items;
   std::vector<Polyline> polylines;
+  std::vector<Band> bands;  ///< drawn in shaded mode; the other modes get their outlines
   Camera camera;
   Style style;
 };
@@ -103,6 +135,14 @@ DrawList BuildDrawList(const Model& model, double t, Frame frame, const Camera& 
 /// before t when trail is 0), and at t itself, in `frame`; one polyline per stretch between
 /// gaps of a point track. Nothing before the track's first sample.
 std::vector<Polyline> TracePolylines(const Model& model, const Trace& trace, double t, Frame frame);
+
+/// A belt at time t in `frame`: at each path point two vertices, half the width either side
+/// along t x n (t the path's direction there, n the outward normal of the body under it: from
+/// the segment's origin, its mass centre, to the point; anchors take their neighbour's), so
+/// the webbing lies flat on the body; normals n made square to t. Its colour from its tension.
+Band BeltBand(const Model& model, const Belt& belt, double t, Frame frame);
+/// The belt's colour at time t: `color` blended towards red by tension / tension_full.
+Eigen::Vector3f BeltColor(const Belt& belt, double t);
 
 /// Points that bound every (non-decoration) body over `range`: each mesh's outermost vertices
 /// in 98 directions, placed at up to `samples` instants (evenly spread, plus the tracks' own

@@ -38,11 +38,14 @@ constexpr const char* kSurfaceFragment = R"(#version 330 core
 in vec3 v_normal;
 uniform vec3 u_color;
 uniform int u_unlit;
+uniform int u_face_viewer;
 out vec4 frag_color;
 void main() {
   if (u_unlit != 0) { frag_color = vec4(u_color, 1.0); return; }
   vec3 n = normalize(v_normal);
-  if (!gl_FrontFacing) n = -n;
+  // Meshes: the normal of the face the winding shows. Bands (webbing, seen from either side):
+  // the side of the normal that faces the viewer.
+  if (u_face_viewer != 0) { if (n.z < 0.0) n = -n; } else if (!gl_FrontFacing) n = -n;
   const vec3 key = normalize(vec3(-0.45, 0.6, 1.0));
   const vec3 fill = normalize(vec3(0.6, -0.4, 0.8));
   float diffuse = 0.68 * max(dot(n, key), 0.0) + 0.22 * max(dot(n, fill), 0.0);
@@ -120,10 +123,12 @@ struct Renderer::Impl {
   // context points at between frames; never touched, so never paged in.
   std::unique_ptr<std::uint8_t[]> idle_buffer;
   GLuint surface_program = 0, line_program = 0;
-  GLint s_mvp = -1, s_normal = -1, s_color = -1, s_unlit = -1, l_mvp = -1, l_color = -1;
+  GLint s_mvp = -1, s_normal = -1, s_color = -1, s_unlit = -1, s_face_viewer = -1, l_mvp = -1,
+        l_color = -1;
   float line_width = 1;
   float max_line_width = 1;
   GLuint poly_vao = 0, poly_vbo = 0;  // polylines (traces), streamed each frame
+  GLuint band_vao = 0, band_vbo = 0;  // bands (belts): position and normal, streamed each frame
   std::vector<GpuMesh> meshes;
   EdgeSmoother smoother;
 
@@ -175,6 +180,7 @@ Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl
   m.s_normal = glGetUniformLocation(m.surface_program, "u_normal_eye");
   m.s_color = glGetUniformLocation(m.surface_program, "u_color");
   m.s_unlit = glGetUniformLocation(m.surface_program, "u_unlit");
+  m.s_face_viewer = glGetUniformLocation(m.surface_program, "u_face_viewer");
   m.line_program = Link(kLineVertex, kLineFragment);
   m.l_mvp = glGetUniformLocation(m.line_program, "u_mvp");
   m.l_color = glGetUniformLocation(m.line_program, "u_color");
@@ -192,6 +198,15 @@ Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl
   glBindBuffer(GL_ARRAY_BUFFER, m.poly_vbo);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Eigen::Vector3f), nullptr);
+  glGenVertexArrays(1, &m.band_vao);
+  glBindVertexArray(m.band_vao);
+  glGenBuffers(1, &m.band_vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, m.band_vbo);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+                        reinterpret_cast<void*>(3 * sizeof(float)));
   glBindVertexArray(0);
 }
 
@@ -334,6 +349,34 @@ void Renderer::Draw(const DrawList& list, Image* out) {
     }
   };
 
+  // Bands (belts' webbing): lit like the surfaces, both faces, streamed as triangle strips.
+  auto draw_bands = [&]() {
+    if (list.bands.empty()) return;
+    glUseProgram(m.surface_program);
+    glUniform1i(m.s_unlit, stages == DrawStages::kUnlit ? 1 : 0);
+    glUniform1i(m.s_face_viewer, 1);
+    const Eigen::Matrix4f mvp = projection * view;
+    const Eigen::Matrix3f normal = view.topLeftCorner<3, 3>();
+    glUniformMatrix4fv(m.s_mvp, 1, GL_FALSE, mvp.data());
+    glUniformMatrix3fv(m.s_normal, 1, GL_FALSE, normal.data());
+    glBindVertexArray(m.band_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, m.band_vbo);
+    std::vector<float> vertices;
+    for (const Band& band : list.bands) {
+      if (band.positions.size() < 4 || band.normals.size() != band.positions.size()) continue;
+      vertices.clear();
+      for (std::size_t i = 0; i < band.positions.size(); ++i) {
+        vertices.insert(vertices.end(), band.positions[i].data(), band.positions[i].data() + 3);
+        vertices.insert(vertices.end(), band.normals[i].data(), band.normals[i].data() + 3);
+      }
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)),
+                   vertices.data(), GL_STREAM_DRAW);
+      glUniform3f(m.s_color, band.color.x(), band.color.y(), band.color.z());
+      glDrawArrays(GL_TRIANGLE_STRIP, 0, static_cast<GLsizei>(band.positions.size()));
+    }
+    glUniform1i(m.s_face_viewer, 0);
+  };
+
   // Polylines (traces) over the surfaces, depth-tested, in their own width.
   auto draw_polylines = [&]() {
     if (list.polylines.empty()) return;
@@ -365,6 +408,7 @@ void Renderer::Draw(const DrawList& list, Image* out) {
   if (stages != DrawStages::kClearAndCopy) switch (mode) {
       case Mode::kShaded:
         draw_surfaces(false);
+        draw_bands();
         draw_lines(false);
         break;
       case Mode::kWireframe:

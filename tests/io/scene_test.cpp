@@ -221,6 +221,28 @@ const BadScene kBadScenes[] = {
      "scene.yaml:3: traces.width must be"},
     {"traces_misspelt", "poses: poses.csv\ntraces:\n  - { segment: head, trial: 0.02 }\n",
      "scene.yaml:3: unknown key 'trial' in traces entry (did you mean 'trail'?)"},
+    {"belts_not_a_list", "poses: poses.csv\nbelts: { name: lap }\n",
+     "scene.yaml:2: belts must be a list of"},
+    {"belts_one_point", "poses: poses.csv\nbelts:\n  - path: [{ sled: [0, 0, 0] }]\n",
+     "scene.yaml:3: belts.path must be a list of two or more points"},
+    {"belts_two_kinds",
+     "poses: poses.csv\nbelts:\n  - path:\n      - { sled: [0, 0, 0], segment: head }\n      - "
+     "{ sled: [1, 0, 0] }\n",
+     "scene.yaml:4: a belts.path point is one of"},
+    {"belts_anchor_point",
+     "poses: poses.csv\nbelts:\n  - path:\n      - { sled: [0, 0, 0], point: [1, 0, 0] }\n      "
+     "- { sled: [1, 0, 0] }\n",
+     "scene.yaml:4: belts.path.point goes with segment:, not with an anchor"},
+    {"belts_no_path", "poses: poses.csv\nbelts:\n  - { name: lap }\n",
+     "scene.yaml:3: a belts entry needs path:"},
+    {"belts_full_without_tension",
+     "poses: poses.csv\nbelts:\n  - path: [{ sled: [0, 0, 0] }, { sled: [1, 0, 0] }]\n    "
+     "tension_full: 100\n",
+     "scene.yaml:4: belts.tension_full goes with tension:"},
+    {"belts_full_not_a_force",
+     "poses: poses.csv\nbelts:\n  - path: [{ sled: [0, 0, 0] }, { sled: [1, 0, 0] }]\n    "
+     "tension: lap_belt\n    tension_full: 3 in\n",
+     "scene.yaml:5: belts.tension_full must be a positive force"},
     // YAML allows a list, a map or nothing as a key (yaml-cpp threw its own exception).
     {"list_key", "poses: poses.csv\noccupant: occupant.yaml\n[view]: 1\n",
      "scene.yaml:3: a key must be text, not a list, a map or nothing"},

@@ -100,6 +100,40 @@ TEST(RendererGl, PolylinesAreDrawnWhereTheCameraPutsThem) {
   EXPECT_EQ(other, 0);
 }
 
+TEST(RendererGl, BandsAreDrawnWhereTheCameraPutsThem) {
+  // As above: 16 px per metre. A band from x = 1 to x = -1 at z = -1, 0.5 m wide along z
+  // (its face towards the side camera, -y): rows 12 .. 19, columns 16 .. 47, lit blue.
+  Renderer renderer({64, 64, false});
+  Model model;
+  Style style;
+  style.background = {0, 0, 0};
+  DrawList list = BuildDrawList(model, 0, Frame::kSled, SideCamera(4), style);
+  Band band;
+  for (float x : {1.0f, -1.0f})
+    for (float z : {-0.75f, -1.25f}) {
+      band.positions.push_back({x, 0, z});
+      band.normals.push_back({0, -1, 0});
+    }
+  band.color = {0, 0, 1};
+  list.bands.push_back(band);
+  Image image;
+  renderer.Draw(list, &image);
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const std::uint8_t* p = image.Pixel(x, y);
+      const bool inside = x >= 17 && x <= 46 && y >= 13 && y <= 18;
+      const bool outside = x < 15 || x > 48 || y < 11 || y > 20;
+      if (inside) {
+        // Lit blue facing the camera: bright blue, red and green only the white highlight.
+        EXPECT_GT(p[2], 150) << x << "," << y;
+        EXPECT_EQ(p[0], p[1]) << x << "," << y;
+        EXPECT_LT(p[0], 40) << x << "," << y;
+      } else if (outside) {
+        EXPECT_EQ(p[0] | p[1] | p[2], 0) << x << "," << y;
+      }
+    }
+}
+
 TEST(RendererGl, PolylinesAreHiddenBehindSurfaces) {
   // The same line passes behind a 1 m square at the origin (the square nearer the camera at
   // y = -1): the square's columns 24..39 of the line's row show the square, not the line.

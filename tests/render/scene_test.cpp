@@ -149,3 +149,79 @@ TEST(Traces, AMarkersPathBreaksAtItsGaps) {
 
 }  // namespace
 }  // namespace crashreel::render
+
+namespace crashreel::render {
+namespace {
+
+// A belt from a sled anchor to two points of the head (segment pose from TwoSampleModel: at
+// t = 0 at (1, 0, -1), unrotated).
+Belt StraightBelt() {
+  Belt belt;
+  belt.width = 0.2;
+  belt.color = {0, 0, 1};
+  belt.path.push_back({Anchor::kSled, "", {0, 0, -1}});
+  belt.path.push_back({Anchor::kSegment, "head", {0, 0, -0.5}});  // 0.5 above the head's centre
+  belt.path.push_back({Anchor::kSegment, "head", {0.5, 0, -0.5}});
+  return belt;
+}
+
+TEST(Belts, TheBandLiesFlatOnTheBodyHalfItsWidthEitherSide) {
+  const Model m = TwoSampleModel();
+  const Band band = BeltBand(m, StraightBelt(), 0, Frame::kSled);
+  ASSERT_EQ(band.positions.size(), 6u);
+  ASSERT_EQ(band.normals.size(), 6u);
+  // The body points are at (1, 0, -1.5) and (1.5, 0, -1.5), their outward normal from the
+  // head's centre (1, 0, -1) is up (-z) for the first; the tangent at the anchor and along
+  // the top is in the x-z plane, so the band's width is along y: vertices at y = +-0.1.
+  const Eigen::Vector3d centres[] = {{0, 0, -1}, {1, 0, -1.5}, {1.5, 0, -1.5}};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const Eigen::Vector3d a = band.positions[2 * i].cast<double>(),
+                          b = band.positions[2 * i + 1].cast<double>();
+    EXPECT_TRUE(((a + b) / 2).isApprox(centres[i], 1e-6)) << i;
+    EXPECT_NEAR((a - b).norm(), 0.2, 1e-6) << i;
+    EXPECT_NEAR(std::abs((a - b).normalized().y()), 1.0, 1e-6) << i;
+    // The face's normal is square to the band's width and to its direction.
+    EXPECT_NEAR(band.normals[2 * i].cast<double>().dot((a - b).normalized()), 0, 1e-6);
+  }
+  // Along the top (tangent +x at the last point) the face looks up: -z.
+  EXPECT_TRUE(band.normals[5].cast<double>().isApprox(Eigen::Vector3d(0, 0, -1), 1e-6));
+  // At t = 1 the head has turned 90 deg about y and moved to (2, 0, -1): its point (0, 0, -0.5)
+  // is at (2, 0, -1) + Ry(90) (0, 0, -0.5) = (1.5, 0, -1).
+  const Band later = BeltBand(m, StraightBelt(), 1, Frame::kSled);
+  EXPECT_TRUE(((later.positions[2] + later.positions[3]) / 2)
+                  .cast<double>()
+                  .isApprox(Eigen::Vector3d(1.5, 0, -1), 1e-6));
+}
+
+TEST(Belts, TensionColoursFromSlackToRed) {
+  Belt belt = StraightBelt();
+  EXPECT_EQ(BeltColor(belt, 0.5), belt.color);  // no tension channel: its own colour
+  belt.tension_time = TimeBase::Uniform(0, 1, 3);
+  belt.tension = {0, 1000, 4000};
+  belt.tension_full = 2000;
+  EXPECT_EQ(BeltColor(belt, 0), belt.color);
+  // 0.5 s: 500 N of 2000, a quarter of the way to red (0.85, 0.08, 0.05).
+  EXPECT_TRUE(BeltColor(belt, 0.5).isApprox(
+      Eigen::Vector3f(0.25f * 0.85f, 0.25f * 0.08f, 0.75f + 0.25f * 0.05f), 1e-6f));
+  EXPECT_TRUE(BeltColor(belt, 2).isApprox(Eigen::Vector3f(0.85f, 0.08f, 0.05f), 1e-6f));
+  EXPECT_TRUE(BeltColor(belt, 9).isApprox(Eigen::Vector3f(0.85f, 0.08f, 0.05f), 1e-6f));
+}
+
+TEST(Belts, ShadedModeDrawsBandsTheOthersTheirOutline) {
+  Model m = TwoSampleModel();
+  m.belts.push_back(StraightBelt());
+  const DrawList shaded = BuildDrawList(m, 0, Frame::kSled, Camera{}, Style{});
+  EXPECT_EQ(shaded.bands.size(), 1u);
+  EXPECT_TRUE(shaded.polylines.empty());
+  Style wire;
+  wire.mode = Mode::kWireframe;
+  const DrawList lines = BuildDrawList(m, 0, Frame::kSled, Camera{}, wire);
+  EXPECT_TRUE(lines.bands.empty());
+  ASSERT_EQ(lines.polylines.size(), 1u);
+  // One edge out, the other back, closed: 3 + 3 + 1 points.
+  EXPECT_EQ(lines.polylines[0].points.size(), 7u);
+  EXPECT_EQ(lines.polylines[0].points.front(), lines.polylines[0].points.back());
+}
+
+}  // namespace
+}  // namespace crashreel::render

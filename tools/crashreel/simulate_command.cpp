@@ -108,6 +108,85 @@ crashreel::Run IsoMmeChannels(const crashreel::Run& run) {
   return coded;
 }
 
+// The belts of the run's scene.yaml: each strap from its anchor (the simulation's, in the
+// sled's x-z plane, set out to the side) over the surface of the segment it pulls (its contact
+// ellipsoid, 6 % out so that the webbing shows over the drawn segment), inches. The simulation's
+// strap is planar: its line of action runs from the anchor to one point of the segment; the
+// drawing wraps it round the body as the webbing lies.
+DocValue SceneBelts(const dynamics::SimulationConfig& config, const crashreel::Run& run) {
+  const dynamics::Environment env = dynamics::BuildEnvironment(config, config.occupant);
+  DocValue belts = DocValue::Array();
+  auto in = [](const Eigen::Vector3d& v) {
+    return DocValue::Array({Sig(v.x() / kInch), Sig(v.y() / kInch), Sig(v.z() / kInch)});
+  };
+  auto on = [&](const std::string& segment, const Eigen::Vector3d& p) {
+    return DocValue::Object().Set("segment", segment).Set("point", in(p));
+  };
+  auto sled = [&](const Eigen::Vector3d& p) { return DocValue::Object().Set("sled", in(p)); };
+  // A point of ellipsoid `e` in its own axes (unit-sphere direction d), in the segment frame.
+  auto surface = [](const dynamics::ContactEllipse& e, const Eigen::Vector3d& d) {
+    const Eigen::Vector3d local(e.a * d.x(), e.b * d.y(), e.c * d.z());
+    return Eigen::Vector3d(e.centre +
+                           Eigen::AngleAxisd(e.pitch, Eigen::Vector3d::UnitY()) * (1.06 * local));
+  };
+  Eigen::Vector3d buckle = Eigen::Vector3d::Zero();  // lower torso, where the shoulder belt ends
+  for (const dynamics::Belt& b : env.belts) {
+    const dynamics::SegmentData& seg = config.occupant.at(static_cast<std::size_t>(b.segment));
+    const dynamics::ContactEllipse& e = seg.ellipses.at(0);
+    DocValue path = DocValue::Array();
+    if (b.name == "lap_belt") {
+      // Across the lap where the thighs meet the pelvis: from the anchors up the sides of the
+      // thighs, over their tops at the hip joints and between them (the buckle). The hips and
+      // the thighs' cross-section come from the right thigh (the left mirrors it).
+      const auto thigh = std::find_if(config.occupant.begin(), config.occupant.end(),
+                                      [](const auto& d) { return d.name == "right_thigh"; });
+      if (thigh == config.occupant.end() || thigh->ellipses.empty()) continue;
+      const Eigen::Vector3d hip = thigh->joint_in_parent;
+      const double lateral = thigh->ellipses[0].b, vertical = thigh->ellipses[0].a;
+      // The thigh's axis lies to the side of the hip joint by the joint's offset in the thigh.
+      const double x = hip.x() + 2.0 * kInch, y = std::abs(hip.y() - thigh->joint_in_child.y());
+      const double out = y + 1.08 * lateral, top = hip.z() - 1.15 * vertical;
+      // Between the thighs the webbing crosses the pelvis: over its contact ellipsoid there.
+      const double ex = std::clamp((x - e.centre.x()) / (1.06 * e.a), -0.95, 0.95);
+      const double pelvis_top = surface(e, Eigen::Vector3d(ex, 0, -std::sqrt(1 - ex * ex))).z();
+      const Eigen::Vector3d side(x, out, hip.z()),
+          upper(x, y + 0.75 * lateral, top + 0.3 * vertical), over(x, y, top),
+          inner(x, y - 0.75 * lateral, top + 0.3 * vertical),
+          middle(x, 0, std::min(top, pelvis_top));
+      auto mirror = [](Eigen::Vector3d v) {
+        v.y() = -v.y();
+        return v;
+      };
+      path.Add(sled(Eigen::Vector3d(b.anchor.x(), out + 1.0 * kInch, b.anchor.y())));
+      for (const Eigen::Vector3d& p :
+           {side, upper, over, middle, mirror(over), mirror(upper), mirror(side)})
+        path.Add(on(seg.name, p));
+      path.Add(sled(Eigen::Vector3d(b.anchor.x(), -(out + 1.0 * kInch), b.anchor.y())));
+      buckle = middle;
+    } else {
+      // Over the left shoulder, down across the chest to the lap belt's buckle.
+      path.Add(sled(Eigen::Vector3d(b.anchor.x(), -0.55 * e.b, b.anchor.y())));
+      const Eigen::Vector3d top(-0.25, -0.45, -0.86), front(0.8, 0.4, 0.45);
+      for (int k = 0; k <= 6; ++k) {
+        const double s = k / 6.0;
+        path.Add(on(seg.name, surface(e, ((1 - s) * top + s * front).normalized())));
+      }
+      if (config.occupant.size() > 0 && buckle != Eigen::Vector3d::Zero())
+        path.Add(on(config.occupant[0].name, buckle));
+    }
+    // The simulation's channel of this strap's tension (the shoulder belt's is torso_strap).
+    const std::string channel = b.name == "lap_belt" ? "lap_belt" : "torso_strap";
+    DocValue belt = DocValue::Object()
+                        .Set("name", b.name)
+                        .Set("path", path)
+                        .Set("width", 2)
+                        .Set("color", "#2f4f7f");
+    if (run.FindChannel(channel)) belt.Set("tension", channel);
+    belts.Add(belt);
+  }
+  return belts;
+}
+
 dynamics::RunResult WriteRun(const dynamics::SimulationConfig& config, const std::string& title,
                              const std::string& source, const std::filesystem::path& dir,
                              const std::filesystem::path& assets, bool progress,
@@ -264,6 +343,7 @@ dynamics::RunResult WriteRun(const dynamics::SimulationConfig& config, const std
                                 .Set("point", DocValue::Array({Sig(kTargetFront / kInch), 0, 0}))
                                 .Set("color", "#d0201c")
                                 .Set("width", 2)}));
+  if (DocValue belts = SceneBelts(config, run); !belts.Items().empty()) scene.Set("belts", belts);
   // A panel of the head acceleration (HIC window shaded), the lumbar load and the lap belt
   // beside the view, a cursor at each frame's time.
   DocValue plots = DocValue::Array({"head_ar", "lumbar_compression"});
