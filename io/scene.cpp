@@ -147,9 +147,28 @@ CameraSpec ParseCamera(const Reader& r, const YAML::Node& camera, double unit,
   const std::string w = where + ".";
   r.ForEach(camera, where,
             {"preset", "projection", "zoom", "azimuth_deg", "elevation_deg", "pan", "eye", "target",
-             "up", "fov_deg", "ortho_height", "fit", "bounds", "keys", "units"},
+             "up", "fov_deg", "ortho_height", "fit", "bounds", "keys", "follow", "units"},
             [&](const std::string& k, const YAML::Node& v) {
-              if (k == "preset") {
+              if (k == "follow") {
+                FollowSpec f;
+                f.line = Reader::Line(v);
+                if (v.IsScalar()) {
+                  f.segment = r.String(v, w + "follow");
+                } else {
+                  r.ForEach(v, w + "follow", {"segment", "point", "smoothing"},
+                            [&](const std::string& fk, const YAML::Node& fv) {
+                              if (fk == "segment")
+                                f.segment = r.String(fv, w + "follow.segment");
+                              else if (fk == "point")
+                                f.point = r.Vector<3>(fv, w + "follow.point", "[x, y, z]") * unit;
+                              else
+                                f.smoothing = r.Within(fv, w + "follow.smoothing", 0, 1);
+                            });
+                  if (f.segment.empty())
+                    r.Fail(v, w + "follow needs segment: (or is a segment's name)");
+                }
+                c.follow = f;
+              } else if (k == "preset") {
                 c.preset = r.String(v, w + "preset");
                 if (!IsOneOf(c.preset, PresetViews()))
                   r.Fail(v, OneOfMessage(w + "preset", c.preset, PresetViews()));
@@ -183,6 +202,7 @@ CameraSpec ParseCamera(const Reader& r, const YAML::Node& camera, double unit,
                     v, w + "fit",
                     {{"animation", CameraFit::kAnimation}, {"initial", CameraFit::kInitial}});
                 if (c.fit != CameraFit::kBounds) c.fit = fit;
+                c.fit_given = true;
               } else if (k == "bounds") {
                 if (!v.IsSequence() || v.size() != 2 || !v[0].IsSequence() || !v[1].IsSequence())
                   r.Fail(v, w + "bounds must be [[x, y, z], [x, y, z]] (two opposite corners)");
@@ -192,6 +212,7 @@ CameraSpec ParseCamera(const Reader& r, const YAML::Node& camera, double unit,
                 if ((c.bounds.sizes().array() <= 0).all())
                   r.Fail(v, w + "bounds is a single point");
                 c.fit = CameraFit::kBounds;
+                c.fit_given = true;
               } else if (k == "keys") {
                 if (!v.IsSequence() || v.size() == 0)
                   r.Fail(v, w + "keys must be a list of { t: SECONDS, ... }");
@@ -295,11 +316,36 @@ SceneSpec LoadScene(const std::filesystem::path& path) {
   r.ForEach(
       r.root(), "the scene",
       {"poses", "sled", "occupant", "units", "objects", "seat2", "view", "camera", "output",
-       "overlay", "points", "segments_from_markers", "traces", "belts", "model", "panel"},
+       "overlay", "points", "segments_from_markers", "traces", "belts", "model", "panel",
+       "compare"},
       [&](const std::string& key, const YAML::Node& value) {
         if (key == "poses") {
           scene.poses = ParseRunSource(r, value, "poses");
           have_poses = true;
+        } else if (key == "compare") {
+          CompareSpec c;
+          c.line = Reader::Line(value);
+          bool have_run = false;
+          r.ForEach(value, "compare", {"run", "style", "alpha", "color", "label", "label_main"},
+                    [&](const std::string& k, const YAML::Node& v) {
+                      if (k == "run") {
+                        c.run = ParseRunSource(r, v, "compare.run");
+                        have_run = true;
+                      } else if (k == "style") {
+                        r.Choice<bool>(v, "compare.style", {{"ghost", true}});
+                      } else if (k == "alpha") {
+                        c.alpha = r.Within(v, "compare.alpha", 0.05, 0.95);
+                      } else if (k == "color") {
+                        c.color = r.Color(v, "compare.color");
+                      } else if (k == "label") {
+                        c.label = r.String(v, "compare.label");
+                      } else {
+                        c.label_main = r.String(v, "compare.label_main");
+                      }
+                    });
+          if (!have_run)
+            r.Fail(value, "compare needs run: (the run file or folder to draw as a ghost)");
+          scene.compare = c;
         } else if (key == "sled") {
           scene.sled = r.File(value, "sled");
         } else if (key == "occupant") {

@@ -85,6 +85,15 @@ enum class CameraFit {
 
 /// Camera settings as written; unset optionals leave the choice to presets and fitting.
 /// Explicit coordinates are in the frame the camera rides (sled or ground), metres.
+/// `camera.follow`: the camera moves with a point of a segment (its origin, the mass centre, or
+/// `point` in its frame), smoothed by a critically damped filter of time constant `smoothing`.
+struct FollowSpec {
+  std::string segment;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< metres, segment frame
+  double smoothing = 0.005;                         ///< s
+  int line = 0;
+};
+
 struct CameraSpec {
   std::string preset = "side";
   bool perspective = false;
@@ -96,7 +105,9 @@ struct CameraSpec {
   double fov_deg = 30;
   std::optional<double> ortho_height;  ///< metres
   CameraFit fit = CameraFit::kAnimation;
+  bool fit_given = false;      ///< `fit:` or `bounds:` written (a follow camera fits the start)
   Eigen::AlignedBox3d bounds;  ///< for kBounds, metres
+  std::optional<FollowSpec> follow;
   std::vector<CameraKeySpec> keys;
   std::filesystem::path file;  ///< where the camera was read (scene or camera script)
   int line = 0;
@@ -221,6 +232,17 @@ struct PanelSpec {
   int line = 0;
 };
 
+/// A second run drawn in the same view (`compare: { run, style, alpha, color, label,
+/// label_main }`): its occupant, with this scene's geometry, as a translucent ghost.
+struct CompareSpec {
+  RunSourceSpec run;
+  double alpha = 0.35;
+  std::optional<Eigen::Vector3f> color;  ///< default: each segment's own colour
+  std::string label;       ///< what the overlay calls the ghost (default: the run's name)
+  std::string label_main;  ///< and the solid run (default: the scene's run's name)
+  int line = 0;
+};
+
 struct SceneSpec {
   std::filesystem::path file;
   std::string units = "m";
@@ -235,6 +257,7 @@ struct SceneSpec {
   std::vector<MarkerSegmentSpec> segments_from_markers;
   std::vector<TraceSpec> traces;
   std::vector<BeltSpec> belts;
+  std::optional<CompareSpec> compare;
   std::optional<PanelSpec> panel;
   std::vector<ObjectSpec> objects;
   std::optional<Seat2Spec> seat2;

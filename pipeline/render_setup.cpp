@@ -169,7 +169,13 @@ Mesh BackdropGrid(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& origin,
 }
 
 render::DrawList RenderSetup::At(double t) const {
-  return render::BuildDrawList(model, t, frame, camera.front().At(t), style);
+  render::Camera c = camera.front().At(t);
+  if (!follow.empty()) {
+    const Eigen::Vector3d d = follow.At(t);
+    c.eye += d;
+    c.target += d;
+  }
+  return render::BuildDrawList(model, t, frame, c, style);
 }
 
 FrameRenderer::FrameRenderer(const RenderSetup& setup)
@@ -184,7 +190,7 @@ FrameRenderer::FrameRenderer(const RenderSetup& setup)
                                      std::round(0.02 * setup.output.height));
   }
   const OverlaySpec& o = setup.overlay;
-  if (o.time || o.frame || !o.title.empty())
+  if (o.time || o.frame || !o.title.empty() || !setup.legend.empty())
     text_ = std::make_unique<render::TextOverlay>(setup.output.height, setup.style.background);
 }
 
@@ -228,6 +234,7 @@ void FrameRenderer::Draw(double t, std::int64_t frame, Image* out) {
                      render::TextAnchor::kTopLeft});
   if (!o.title.empty()) items.push_back({o.title, render::TextAnchor::kTopCenter});
   if (o.frame) items.push_back({"frame " + std::to_string(frame), render::TextAnchor::kTopRight});
+  if (!setup_.legend.empty()) items.push_back({setup_.legend, render::TextAnchor::kBottomLeft});
   text_->Draw(items, out);
 }
 
@@ -241,6 +248,17 @@ RenderSetup PrepareRender(const LoadedScene& scene) {
                 "overlay.time_format: " + *problem);
   setup.model = scene.model;
   setup.meshes = scene.meshes;
+  if (const auto& c = spec.compare) {
+    // A run is named by its folder (poses.csv of a run folder) or its file's stem.
+    auto name = [](const std::filesystem::path& p) {
+      const std::filesystem::path a = std::filesystem::absolute(p).lexically_normal();
+      if (std::filesystem::is_directory(a))
+        return (a.filename().empty() ? a.parent_path().filename() : a.filename()).string();
+      return (a.stem() == "poses" ? a.parent_path().filename() : a.stem()).string();
+    };
+    setup.legend = "solid: " + (c->label_main.empty() ? name(spec.poses.file) : c->label_main) +
+                   "   ghost: " + (c->label.empty() ? name(c->run.file) : c->label);
+  }
   setup.frame = scene.frame();
   setup.style = scene.style();
 
@@ -341,8 +359,35 @@ RenderSetup PrepareRender(const LoadedScene& scene) {
   const std::vector<Eigen::Vector3d> animation =
       render::FramingPoints(setup.model, setup.meshes, scene.range, setup.frame);
   for (const auto& p : animation) setup.bounds.extend(p);
+  // A follow camera frames the start (unless told otherwise) and moves with its point.
+  const CameraFit fit =
+      spec.camera.follow && !spec.camera.fit_given ? CameraFit::kInitial : spec.camera.fit;
+  if (const auto& f = spec.camera.follow) {
+    if (!setup.model.poses.Find(f->segment)) {
+      std::vector<std::string_view> names(setup.model.poses.order.begin(),
+                                          setup.model.poses.order.end());
+      throw Error(spec.camera.file.empty() ? spec.file.string() : spec.camera.file.string(),
+                  f->line,
+                  "camera.follow: the run has no segment '" + f->segment + "'" +
+                      (names.empty() ? std::string(" (it holds no segment poses)")
+                                     : "; " + OneOfMessage("camera.follow", f->segment, names)));
+    }
+    // The point's path in the frame the camera rides, at the track's samples within the run.
+    render::Body point;
+    point.anchor = render::Anchor::kSegment;
+    point.segment = f->segment;
+    point.offset.p = f->point;
+    std::vector<double> times;
+    std::vector<Eigen::Vector3d> path;
+    for (double t : setup.model.poses.Find(f->segment)->times)
+      if (t >= scene.range.start && t <= scene.range.end) times.push_back(t);
+    if (times.empty() || times.front() > scene.range.start)
+      times.insert(times.begin(), scene.range.start);
+    for (double t : times) path.push_back(setup.model.BodyPose(point, t, setup.frame).p);
+    setup.follow = render::FollowPath(times, path, f->smoothing);
+  }
   std::vector<Eigen::Vector3d> framing;
-  switch (spec.camera.fit) {
+  switch (fit) {
     case CameraFit::kAnimation:
       framing = animation;
       break;
@@ -353,6 +398,18 @@ RenderSetup PrepareRender(const LoadedScene& scene) {
     case CameraFit::kBounds:
       framing = render::Corners(spec.camera.bounds);
       break;
+  }
+  // A follow camera centres its point: the framing points with their reflections through it
+  // (at the start) fit a view centred there that still holds what they held.
+  if (const auto& f = spec.camera.follow) {
+    render::Body point;
+    point.anchor = render::Anchor::kSegment;
+    point.segment = f->segment;
+    point.offset.p = f->point;
+    const Eigen::Vector3d centre = setup.model.BodyPose(point, scene.range.start, setup.frame).p;
+    const std::size_t n = framing.size();
+    for (std::size_t i = 0; i < n; ++i) framing.push_back(2 * centre - framing[i]);
+    framing.push_back(centre);
   }
   const std::vector<render::CameraKey> keys = ResolveKeys(spec.camera, scene.range);
   setup.camera.emplace_back(keys, render::Lens{spec.camera.perspective, spec.camera.fov_deg},
@@ -385,7 +442,8 @@ RenderSetup PrepareRender(const LoadedScene& scene) {
     // Looking about horizontally, a floor grid is seen edge-on: a vertical grid behind the
     // scene shows the excursions instead. Only for a camera that does not move.
     const render::CameraKey& k = keys.front();
-    if (keys.size() == 1 && !k.explicit_eye && std::abs(k.elevation_deg) < 30) {
+    if (keys.size() == 1 && !k.explicit_eye && std::abs(k.elevation_deg) < 30 &&
+        setup.follow.empty()) {
       const Eigen::Vector3d to_eye = render::EyeDirection(k.azimuth_deg, 0);
       const Eigen::Vector3d across = Eigen::Vector3d(-to_eye.y(), to_eye.x(), 0).normalized();
       double far = 1e300;

@@ -23,9 +23,12 @@ struct RenderSetup {
   render::Frame frame = render::Frame::kSled;
   render::Style style;
   std::vector<render::CameraPath> camera;  ///< exactly one; a vector for late construction
+  render::FollowPath follow;               ///< `camera.follow`: added to the camera; empty: none
   Eigen::AlignedBox3d bounds;              ///< what the animation covers in `frame`
   double grid_spacing = 0;                 ///< metres, 0 without a grid
   OverlaySpec overlay;
+  /// Which run is which when a second one is compared ("solid: A   ghost: B"); empty: none.
+  std::string legend;
   OutputSpec output;
   /// The plot panel (`panel:`): its plots (cursor set per frame) and where the 3-D view and
   /// the panel lie in the output frame; no plots, no panel: the view is the whole frame.

@@ -281,6 +281,45 @@ LoadedScene LoadSceneFiles(SceneSpec spec_in) {
                             load("segment", seg.name, seg.geometry, seg.metres_per_unit, seg.scale),
                             render::Anchor::kSegment, seg.name, seg.offset, seg.color});
   }
+  // A second run compared in the same view: its occupant as a ghost, with this occupant's
+  // geometry.
+  if (spec.compare) {
+    const CompareSpec& c = *spec.compare;
+    RunFileOptions o;
+    o.format = c.run.format;
+    o.map = c.run.map;
+    o.seat = c.run.seat;
+    o.object = c.run.object;
+    crashreel::Run other;
+    try {
+      other = ReadRunFile(c.run.file, o);
+    } catch (const Error& e) {
+      if (e.file().empty()) throw Error(spec.file.string(), c.run.line, e.what());
+      throw;
+    }
+    for (const std::string& w : other.warnings) scene.warnings.push_back(w);
+    model.compared.push_back(other.poses);
+    const std::size_t n = model.bodies.size();
+    int ghosts = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      render::Body ghost = model.bodies[i];
+      if (ghost.anchor != render::Anchor::kSegment || ghost.run != 0) continue;
+      if (!other.poses.Find(ghost.segment)) {
+        scene.warnings.push_back(c.run.file.string() + ": no poses of segment '" + ghost.segment +
+                                 "' to compare (its ghost is not drawn)");
+        continue;
+      }
+      ghost.name += " (compared)";
+      ghost.run = model.compared.size();
+      ghost.alpha = static_cast<float>(c.alpha);
+      if (c.color) ghost.color = *c.color;
+      model.bodies.push_back(ghost);
+      ++ghosts;
+    }
+    if (ghosts == 0)
+      throw Error(spec.file.string(), c.line,
+                  "compare: " + c.run.file.string() + " has poses of none of the scene's segments");
+  }
   if (!model.points.empty()) {
     scene.meshes.push_back(UvSphere(static_cast<float>(spec.points->size / 2)));
     for (std::size_t i = 0; i < model.points.size(); ++i) {

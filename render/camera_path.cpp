@@ -142,4 +142,46 @@ Camera CameraPath::At(double t) const {
   return c;
 }
 
+FollowPath::FollowPath(std::vector<double> times, const std::vector<Eigen::Vector3d>& positions,
+                       double time_constant)
+    : times_(std::move(times)) {
+  CRASHREEL_ASSERT(times_.size() == positions.size());
+  if (times_.empty()) return;
+  offsets_.resize(times_.size());
+  if (!(time_constant > 0)) {
+    for (std::size_t k = 0; k < times_.size(); ++k) offsets_[k] = positions[k] - positions[0];
+    return;
+  }
+  // Per interval the input is p(s) = p0 + r s; with e = x - p the error obeys
+  // e'' + 2 w e' + w^2 e = -2 w r (a constant), whose solution is
+  // e(s) = e_inf + (A + B s) exp(-w s), e_inf = -2 r / w, A = e(0) - e_inf,
+  // B = e'(0) + w A, e'(0) = x'(0) - r.
+  const double w = 1 / time_constant;
+  Eigen::Vector3d x = positions[0], v = Eigen::Vector3d::Zero();
+  offsets_[0].setZero();
+  for (std::size_t k = 1; k < times_.size(); ++k) {
+    const double h = times_[k] - times_[k - 1];
+    const Eigen::Vector3d r = (positions[k] - positions[k - 1]) / h;
+    const Eigen::Vector3d e0 = x - positions[k - 1], de0 = v - r;
+    const Eigen::Vector3d e_inf = -2 * r / w;
+    const Eigen::Vector3d a = e0 - e_inf, b = de0 + w * a;
+    const double decay = std::exp(-w * h);
+    const Eigen::Vector3d e = e_inf + (a + b * h) * decay;
+    const Eigen::Vector3d de = (b - w * (a + b * h)) * decay;
+    x = positions[k] + e;
+    v = r + de;
+    offsets_[k] = x - positions[0];
+  }
+}
+
+Eigen::Vector3d FollowPath::At(double t) const {
+  if (times_.empty()) return Eigen::Vector3d::Zero();
+  if (t <= times_.front()) return offsets_.front();
+  if (t >= times_.back()) return offsets_.back();
+  const auto k =
+      static_cast<std::size_t>(std::upper_bound(times_.begin(), times_.end(), t) - times_.begin());
+  const double s = (t - times_[k - 1]) / (times_[k] - times_[k - 1]);
+  return (1 - s) * offsets_[k - 1] + s * offsets_[k];
+}
+
 }  // namespace crashreel::render

@@ -57,4 +57,24 @@ class CameraPath {
   C1Curve curve_;
 };
 
+/// A follow camera's translation: the followed point's path smoothed by a critically damped
+/// second-order filter (x'' = w^2 (p - x) - 2 w x', w = 1 / time_constant, starting at rest on
+/// the first sample), less its start, so the camera keeps the point where it was at the start
+/// without the jerk of an impact. Exact for a path linear between samples (each interval is
+/// solved in closed form); linear between the samples when asked in between.
+class FollowPath {
+ public:
+  FollowPath() = default;
+  /// `times` strictly increasing, one position per time; time_constant 0: no smoothing.
+  FollowPath(std::vector<double> times, const std::vector<Eigen::Vector3d>& positions,
+             double time_constant);
+  /// Offset of the smoothed point from its start at time t (held outside the samples).
+  Eigen::Vector3d At(double t) const;
+  bool empty() const { return times_.empty(); }
+
+ private:
+  std::vector<double> times_;
+  std::vector<Eigen::Vector3d> offsets_;
+};
+
 }  // namespace crashreel::render

@@ -50,7 +50,9 @@ Pose Model::BodyPose(const Body& body, double t, Frame frame) const {
   Pose in_sled;  // X_SledGeometry, for bodies that ride the sled
   switch (body.anchor) {
     case Anchor::kSegment: {
-      const SegmentTrack* track = poses.Find(body.segment);
+      CRASHREEL_ASSERT(body.run <= compared.size());
+      const SegmentTrack* track =
+          (body.run == 0 ? poses : compared[body.run - 1]).Find(body.segment);
       CRASHREEL_ASSERT(track != nullptr);
       in_sled = track->Sample(t) * body.offset;
       break;
@@ -89,7 +91,7 @@ DrawList BuildDrawList(const Model& model, double t, Frame frame, const Camera& 
                                            ? body.color
                                            : Eigen::Vector3f(0.7f * body.color);
     list.items.push_back({body.mesh, model.BodyPose(body, t, frame).Matrix().cast<float>(),
-                          body.color, line_color, body.decoration});
+                          body.color, line_color, body.decoration, body.alpha});
   }
   for (const Trace& trace : model.traces)
     for (Polyline& line : TracePolylines(model, trace, t, frame))
@@ -248,6 +250,8 @@ std::vector<Eigen::Vector3d> FramingPoints(const Model& model, const std::vector
       if (range.Contains(t)) times.push_back(t);
   };
   for (const auto& [name, track] : model.poses.segments) add_track_times(track);
+  for (const PoseTrack& run : model.compared)
+    for (const auto& [name, track] : run.segments) add_track_times(track);
   if (model.sled) add_track_times(*model.sled);
   std::sort(times.begin(), times.end());
   times.erase(std::unique(times.begin(), times.end()), times.end());

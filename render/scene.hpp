@@ -36,6 +36,10 @@ struct Body {
   /// Grid lines and other aids: drawn in their own colour in every mode, left out of framing.
   bool decoration = false;
   std::size_t point = 0;  ///< for kPoint: index into Model::points
+  /// For kSegment: the run whose pose track moves it, 0 for Model::poses, k for
+  /// Model::compared[k - 1] (a second run drawn as a ghost).
+  std::size_t run = 0;
+  float alpha = 1;  ///< below 1: translucent (a ghost), drawn after the opaque bodies
 };
 
 /// The path of a point over time (`traces:`): a point fixed in a segment (`offset` in the
@@ -83,6 +87,8 @@ struct Model {
   Frame points_frame = Frame::kSled;  ///< the frame point coordinates are given in
   std::vector<Trace> traces;
   std::vector<Belt> belts;
+  /// Other runs' occupant poses (sled frame), for bodies with Body::run > 0 (`compare:`).
+  std::vector<PoseTrack> compared;
 
   /// X_FrameGeometry of a body at time t (seconds).
   Pose BodyPose(const Body& body, double t, Frame frame) const;
@@ -102,6 +108,7 @@ struct DrawItem {
   Eigen::Vector3f color;       ///< surfaces, and lines in wireframe
   Eigen::Vector3f line_color;  ///< edges in hidden-line mode and free lines
   bool decoration = false;     ///< lines only, in every mode
+  float alpha = 1;             ///< below 1: blended over the opaque items, farthest first
 };
 
 /// A line through points given in the frame the camera rides (metres), drawn depth-tested

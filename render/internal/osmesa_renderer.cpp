@@ -39,9 +39,10 @@ in vec3 v_normal;
 uniform vec3 u_color;
 uniform int u_unlit;
 uniform int u_face_viewer;
+uniform float u_alpha;
 out vec4 frag_color;
 void main() {
-  if (u_unlit != 0) { frag_color = vec4(u_color, 1.0); return; }
+  if (u_unlit != 0) { frag_color = vec4(u_color, u_alpha); return; }
   vec3 n = normalize(v_normal);
   // Meshes: the normal of the face the winding shows. Bands (webbing, seen from either side):
   // the side of the normal that faces the viewer.
@@ -56,7 +57,7 @@ void main() {
   float s32 = (s8 * s8) * (s8 * s8);
   float specular = 0.18 * s32 * s8;
   vec3 c = u_color * (0.22 + diffuse) + vec3(specular);
-  frag_color = vec4(min(c, vec3(1.0)), 1.0);
+  frag_color = vec4(min(c, vec3(1.0)), u_alpha);
 }
 )";
 
@@ -123,8 +124,8 @@ struct Renderer::Impl {
   // context points at between frames; never touched, so never paged in.
   std::unique_ptr<std::uint8_t[]> idle_buffer;
   GLuint surface_program = 0, line_program = 0;
-  GLint s_mvp = -1, s_normal = -1, s_color = -1, s_unlit = -1, s_face_viewer = -1, l_mvp = -1,
-        l_color = -1;
+  GLint s_mvp = -1, s_normal = -1, s_color = -1, s_unlit = -1, s_face_viewer = -1, s_alpha = -1,
+        l_mvp = -1, l_color = -1;
   float line_width = 1;
   float max_line_width = 1;
   GLuint poly_vao = 0, poly_vbo = 0;  // polylines (traces), streamed each frame
@@ -181,6 +182,7 @@ Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl
   m.s_color = glGetUniformLocation(m.surface_program, "u_color");
   m.s_unlit = glGetUniformLocation(m.surface_program, "u_unlit");
   m.s_face_viewer = glGetUniformLocation(m.surface_program, "u_face_viewer");
+  m.s_alpha = glGetUniformLocation(m.surface_program, "u_alpha");
   m.line_program = Link(kLineVertex, kLineFragment);
   m.l_mvp = glGetUniformLocation(m.line_program, "u_mvp");
   m.l_color = glGetUniformLocation(m.line_program, "u_color");
@@ -294,13 +296,23 @@ void Renderer::Draw(const DrawList& list, Image* out) {
 
   const DrawStages stages = m.options.stages;
   // Flat colour: hidden-line faces in the background colour, or the benchmark's kUnlit stage.
-  auto draw_surfaces = [&](bool background) {
+  // Opaque items first; translucent ones (ghosts) after them, farthest first, blended over
+  // what is drawn without writing depth (sorted per item, not per triangle: ghosts are convex
+  // segments that seldom interpenetrate, and a closed mesh shows only its front faces).
+  std::vector<const DrawItem*> opaque, translucent;
+  for (const DrawItem& item : list.items) (item.alpha < 1 ? translucent : opaque).push_back(&item);
+  std::sort(translucent.begin(), translucent.end(), [&](const DrawItem* a, const DrawItem* b) {
+    return (view * a->model).col(3).z() < (view * b->model).col(3).z();  // eye looks down -z
+  });
+  auto draw_surfaces = [&](bool background, const std::vector<const DrawItem*>& items) {
     const bool unlit = background || stages == DrawStages::kUnlit;
     glUseProgram(m.surface_program);
     glUniform1i(m.s_unlit, unlit ? 1 : 0);
-    for (const DrawItem& item : list.items) {
+    for (const DrawItem* item_ptr : items) {
+      const DrawItem& item = *item_ptr;
       const GpuMesh& g = m.meshes.at(item.mesh);
       if (g.corners == 0 || item.decoration) continue;
+      glUniform1f(m.s_alpha, background ? 1.0f : item.alpha);
       const Eigen::Matrix4f mv = view * item.model;
       const Eigen::Matrix4f mvp = projection * mv;
       const Eigen::Matrix3f normal = mv.topLeftCorner<3, 3>();  // rigid: rotation only
@@ -355,6 +367,7 @@ void Renderer::Draw(const DrawList& list, Image* out) {
     glUseProgram(m.surface_program);
     glUniform1i(m.s_unlit, stages == DrawStages::kUnlit ? 1 : 0);
     glUniform1i(m.s_face_viewer, 1);
+    glUniform1f(m.s_alpha, 1.0f);
     const Eigen::Matrix4f mvp = projection * view;
     const Eigen::Matrix3f normal = view.topLeftCorner<3, 3>();
     glUniformMatrix4fv(m.s_mvp, 1, GL_FALSE, mvp.data());
@@ -407,9 +420,18 @@ void Renderer::Draw(const DrawList& list, Image* out) {
   if (stages == DrawStages::kGeometry) glEnable(GL_RASTERIZER_DISCARD);
   if (stages != DrawStages::kClearAndCopy) switch (mode) {
       case Mode::kShaded:
-        draw_surfaces(false);
+        draw_surfaces(false, opaque);
         draw_bands();
         draw_lines(false);
+        if (!translucent.empty()) {
+          glEnable(GL_BLEND);
+          // Colour blended; alpha kept (the edge smoothing reads it as the line marks).
+          glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+          glDepthMask(GL_FALSE);
+          draw_surfaces(false, translucent);
+          glDepthMask(GL_TRUE);
+          glDisable(GL_BLEND);
+        }
         break;
       case Mode::kWireframe:
         draw_lines(true);
@@ -419,7 +441,7 @@ void Renderer::Draw(const DrawList& list, Image* out) {
         // edges lying on them win the depth test.
         glEnable(GL_POLYGON_OFFSET_FILL);
         glPolygonOffset(1.0f, 1.0f);
-        draw_surfaces(true);
+        draw_surfaces(true, opaque);
         glDisable(GL_POLYGON_OFFSET_FILL);
         draw_lines(true);
         break;

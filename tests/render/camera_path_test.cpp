@@ -103,3 +103,56 @@ TEST(CameraPath, ZoomTwoHalvesTheFittedHeight) {
 
 }  // namespace
 }  // namespace crashreel::render
+
+namespace crashreel::render {
+namespace {
+
+// x'' = w^2 (r t - x) - 2 w x' from rest at 0: x(t) = r t - 2 r / w + (2 r / w + r t) e^(-w t).
+double RampResponse(double r, double w, double t) {
+  return r * t - 2 * r / w + (2 * r / w + r * t) * std::exp(-w * t);
+}
+
+TEST(FollowPath, ARampIsFollowedExactlyWhateverTheSampling) {
+  const double r = 6, tau = 0.005, w = 1 / tau;  // 6 m/s, a head's speed into a seat back
+  for (double dt : {1e-4, 1e-3, 7e-3}) {
+    std::vector<double> times;
+    std::vector<Eigen::Vector3d> p;
+    for (int k = 0; k * dt <= 0.05; ++k) {
+      times.push_back(k * dt);
+      p.push_back(Eigen::Vector3d(r * k * dt, 0, -0.5 * r * k * dt));
+    }
+    const FollowPath follow(times, p, tau);
+    for (std::size_t k = 0; k < times.size(); ++k) {
+      const double x = RampResponse(r, w, times[k]);
+      EXPECT_NEAR(follow.At(times[k]).x(), x, 1e-12) << dt << " " << k;
+      EXPECT_NEAR(follow.At(times[k]).z(), -0.5 * x, 1e-12) << dt << " " << k;
+    }
+    // The lag behind a ramp settles to 2 r tau (after 10 time constants within 2 r tau e^-10).
+    EXPECT_NEAR(p.back().x() - follow.At(times.back()).x(), 2 * r * tau, 3e-5);
+  }
+}
+
+TEST(FollowPath, AnImpactIsSmoothedWithoutOvershoot) {
+  // 0.3 m in 1 ms, then still (a head stopped by a seat back, seen from the sled): the camera
+  // settles on the end without passing it, its velocity never above the input's.
+  std::vector<double> times = {0, 0.010, 0.011, 0.2};
+  std::vector<Eigen::Vector3d> p = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                    Eigen::Vector3d(0.3, 0, 0), Eigen::Vector3d(0.3, 0, 0)};
+  const FollowPath follow(times, p, 0.005);
+  double last = 0;
+  for (double t = 0; t <= 0.2; t += 1e-4) {
+    const double x = follow.At(t).x();
+    EXPECT_LE(x, 0.3 + 1e-12) << t;
+    EXPECT_GE(x, last - 1e-12) << t;
+    last = x;
+  }
+  EXPECT_NEAR(follow.At(0.2).x(), 0.3, 1e-6);
+  // Without smoothing the offset is the path itself; outside the samples it holds.
+  const FollowPath rigid(times, p, 0);
+  EXPECT_NEAR(rigid.At(0.0105).x(), 0.15, 1e-12);
+  EXPECT_DOUBLE_EQ(rigid.At(-1).x(), 0);
+  EXPECT_DOUBLE_EQ(rigid.At(5).x(), 0.3);
+}
+
+}  // namespace
+}  // namespace crashreel::render

@@ -134,6 +134,47 @@ TEST(RendererGl, BandsAreDrawnWhereTheCameraPutsThem) {
     }
 }
 
+TEST(RendererGl, AGhostBlendsOverWhatIsBehindItAndHidesBehindWhatIsInFront) {
+  // Two 1 m squares facing the camera: a blue one at y = 0 and a red one at y = -1 (nearer),
+  // the red one offset 0.5 m to image right (-x). The red one a ghost of alpha 0.4: where they
+  // overlap, 0.4 red + 0.6 blue; where only the ghost is, 0.4 red + 0.6 background.
+  Renderer renderer({64, 64, false});
+  Mesh square;
+  test::AddQuad(&square, {-0.5f, 0, -0.5f}, {0.5f, 0, -0.5f}, {0.5f, 0, 0.5f}, {-0.5f, 0, 0.5f});
+  const std::size_t id = renderer.AddMesh(square);
+  Style style;
+  style.background = {0, 0, 0};
+  auto draw = [&](bool blue, bool red, float alpha, double red_y) {
+    Model model;
+    if (blue) model.bodies.push_back({"blue", id, Anchor::kSled, "", {}, {0.1f, 0.2f, 0.9f}});
+    if (red) {
+      Body b{
+          "red", id, Anchor::kSled, "", Pose::FromBryant({-0.5, red_y, 0}, {}), {0.9f, 0.1f, 0.1f}};
+      b.alpha = alpha;
+      model.bodies.push_back(b);
+    }
+    Image image;
+    renderer.Draw(BuildDrawList(model, 0, Frame::kSled, SideCamera(4), style), &image);
+    return image;
+  };
+  const Image blue = draw(true, false, 1, 0), red = draw(false, true, 1, -1);
+  const Image both = draw(true, true, 0.4f, -1);
+  // Overlap at image column 36 (x = -0.25), only the ghost at column 44 (x = -0.75).
+  for (int c = 0; c < 3; ++c) {
+    const double over = 0.4 * red.Pixel(36, 32)[c] + 0.6 * blue.Pixel(36, 32)[c];
+    EXPECT_NEAR(both.Pixel(36, 32)[c], over, 2.0) << c;
+    EXPECT_NEAR(both.Pixel(44, 32)[c], 0.4 * red.Pixel(44, 32)[c], 2.0) << c;
+    EXPECT_EQ(both.Pixel(28, 32)[c], blue.Pixel(28, 32)[c]) << c;  // the blue alone
+  }
+  EXPECT_EQ(both.Pixel(36, 32)[3], 255) << "alpha kept for the edge smoothing";
+  // Behind the blue square (y = +1) the ghost shows only where the blue one does not cover.
+  const Image hidden = draw(true, true, 0.4f, 1);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_EQ(hidden.Pixel(36, 32)[c], blue.Pixel(36, 32)[c]) << c;
+    EXPECT_NEAR(hidden.Pixel(44, 32)[c], 0.4 * red.Pixel(44, 32)[c], 2.0) << c;
+  }
+}
+
 TEST(RendererGl, PolylinesAreHiddenBehindSurfaces) {
   // The same line passes behind a 1 m square at the origin (the square nearer the camera at
   // y = -1): the square's columns 24..39 of the line's row show the square, not the line.

@@ -225,3 +225,39 @@ TEST(Belts, ShadedModeDrawsBandsTheOthersTheirOutline) {
 
 }  // namespace
 }  // namespace crashreel::render
+
+namespace crashreel::render {
+namespace {
+
+TEST(Compare, AGhostMovesWithTheComparedRunAndCarriesItsAlpha) {
+  Model m = TwoSampleModel();
+  PoseTrack other;
+  other.order = {"head"};
+  other.segments["head"].times = {0, 1};
+  other.segments["head"].poses = {Pose::FromBryant({5, 0, -1}, {}),
+                                  Pose::FromBryant({7, 0, -1}, {})};
+  m.compared.push_back(other);
+  Body ghost = m.bodies[0];  // the head, offset 0.1 along x
+  ghost.run = 1;
+  ghost.alpha = 0.3f;
+  m.bodies.push_back(ghost);
+  EXPECT_TRUE(m.BodyPose(m.bodies.back(), 0.5, Frame::kSled)
+                  .p.isApprox(Eigen::Vector3d(6.1, 0, -1), 1e-12));
+  const DrawList list = BuildDrawList(m, 0.5, Frame::kSled, Camera{}, Style{});
+  ASSERT_EQ(list.items.size(), 4u);
+  EXPECT_FLOAT_EQ(list.items[0].alpha, 1.0f);
+  EXPECT_FLOAT_EQ(list.items[3].alpha, 0.3f);
+  EXPECT_NEAR(list.items[3].model(0, 3), 6.1f, 1e-5f);
+  // The compared run's samples count for framing.
+  Mesh point;
+  point.positions = {Eigen::Vector3f::Zero()};
+  point.triangles = {{0, 0, 0}};
+  m.bodies.erase(m.bodies.begin(), m.bodies.begin() + 3);  // the ghost alone
+  double furthest = 0;
+  for (const auto& p : FramingPoints(m, {point}, {0, 1}, Frame::kSled, 3))
+    furthest = std::max(furthest, p.x());
+  EXPECT_NEAR(furthest, 7.1, 1e-9);
+}
+
+}  // namespace
+}  // namespace crashreel::render

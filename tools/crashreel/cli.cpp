@@ -475,8 +475,12 @@ int Info(const Arguments& a, std::ostream& out, std::ostream& err) {
   out << "camera    "
       << (s.camera.Explicit() ? std::string("explicit") : "preset " + s.camera.preset) << ", "
       << (s.camera.perspective ? "perspective" : "orthographic") << ", fit "
-      << kFits[static_cast<int>(s.camera.fit)];
+      << (s.camera.follow && !s.camera.fit_given ? "initial"
+                                                 : kFits[static_cast<int>(s.camera.fit)]);
   if (!s.camera.keys.empty()) out << ", " << s.camera.keys.size() << " keys";
+  if (s.camera.follow)
+    out << ", follows " << s.camera.follow->segment << " (smoothing "
+        << s.camera.follow->smoothing * 1000 << " ms)";
   out << "\n";
   const Timeline t = scene.timeline();
   char line[200];
