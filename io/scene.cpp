@@ -316,12 +316,78 @@ SceneSpec LoadScene(const std::filesystem::path& path) {
   r.ForEach(
       r.root(), "the scene",
       {"poses", "sled", "occupant", "units", "objects", "seat2", "view", "camera", "output",
-       "overlay", "points", "segments_from_markers", "traces", "belts", "model", "panel",
-       "compare"},
+       "overlay", "points", "segments_from_markers", "traces", "belts", "model", "panel", "compare",
+       "tiles"},
       [&](const std::string& key, const YAML::Node& value) {
         if (key == "poses") {
           scene.poses = ParseRunSource(r, value, "poses");
           have_poses = true;
+        } else if (key == "tiles") {
+          TilesSpec t;
+          t.line = Reader::Line(value);
+          bool have_views = false;
+          r.ForEach(
+              value, "tiles", {"layout", "views"}, [&](const std::string& k, const YAML::Node& v) {
+                if (k == "layout") {
+                  const std::string layout = r.String(v, "tiles.layout");
+                  if (layout == "1x2" || layout == "2x1" || layout == "2x2") {
+                    t.columns = layout[0] - '0';
+                    t.rows = layout[2] - '0';
+                  } else {
+                    r.Fail(v, "tiles.layout must be one of 1x2, 2x1, 2x2 (columns x rows), got '" +
+                                  layout + "'");
+                  }
+                } else {
+                  have_views = true;
+                  if (!v.IsSequence() || v.size() == 0)
+                    r.Fail(v,
+                           "tiles.views must be a list of { preset, mode, zoom, azimuth_deg, "
+                           "elevation_deg, projection, label }");
+                  for (const YAML::Node& item : v) {
+                    TileSpec view;
+                    view.line = Reader::Line(item);
+                    if (item.IsScalar()) {
+                      view.preset = r.String(item, "tiles.views");
+                    } else {
+                      r.ForEach(item, "tiles.views entry",
+                                {"preset", "mode", "zoom", "azimuth_deg", "elevation_deg",
+                                 "projection", "label"},
+                                [&](const std::string& vk, const YAML::Node& vv) {
+                                  if (vk == "preset")
+                                    view.preset = r.String(vv, "tiles.views.preset");
+                                  else if (vk == "mode")
+                                    view.mode = r.Choice<ViewMode>(
+                                        vv, "tiles.views.mode",
+                                        {{"shaded", ViewMode::kShaded},
+                                         {"wireframe", ViewMode::kWireframe},
+                                         {"hidden-line", ViewMode::kHiddenLine}});
+                                  else if (vk == "zoom")
+                                    view.zoom = r.Positive(vv, "tiles.views.zoom");
+                                  else if (vk == "azimuth_deg")
+                                    view.azimuth_deg = r.Number(vv, "tiles.views.azimuth_deg");
+                                  else if (vk == "elevation_deg")
+                                    view.elevation_deg =
+                                        r.Within(vv, "tiles.views.elevation_deg", -90, 90);
+                                  else if (vk == "projection")
+                                    view.perspective =
+                                        r.Choice<bool>(vv, "tiles.views.projection",
+                                                       {{"ortho", false}, {"perspective", true}});
+                                  else
+                                    view.label = r.String(vv, "tiles.views.label");
+                                });
+                    }
+                    if (view.preset && !IsOneOf(*view.preset, PresetViews()))
+                      r.Fail(item, OneOfMessage("tiles.views.preset", *view.preset, PresetViews()));
+                    t.views.push_back(view);
+                  }
+                }
+              });
+          if (!have_views) r.Fail(value, "tiles needs views: (one per tile)");
+          if (static_cast<int>(t.views.size()) != t.columns * t.rows)
+            r.Fail(value, "tiles: a " + std::to_string(t.columns) + "x" + std::to_string(t.rows) +
+                              " layout needs " + std::to_string(t.columns * t.rows) +
+                              " views, got " + std::to_string(t.views.size()));
+          scene.tiles = t;
         } else if (key == "compare") {
           CompareSpec c;
           c.line = Reader::Line(value);

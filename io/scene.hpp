@@ -243,6 +243,25 @@ struct CompareSpec {
   int line = 0;
 };
 
+/// One view of a multi-view frame (`tiles.views` entries): the scene's camera with these
+/// changed, in its own mode, labelled in its corner.
+struct TileSpec {
+  std::optional<std::string> preset;
+  std::optional<ViewMode> mode;
+  std::optional<double> zoom, azimuth_deg, elevation_deg;
+  std::optional<bool> perspective;
+  std::optional<std::string> label;  ///< default: the preset's name; empty: none
+  int line = 0;
+};
+
+/// A frame of tiles (`tiles: { layout: 2x2, views: [...] }`): columns x rows views sharing the
+/// time stamp and the panel.
+struct TilesSpec {
+  int columns = 2, rows = 2;
+  std::vector<TileSpec> views;
+  int line = 0;
+};
+
 struct SceneSpec {
   std::filesystem::path file;
   std::string units = "m";
@@ -258,6 +277,7 @@ struct SceneSpec {
   std::vector<TraceSpec> traces;
   std::vector<BeltSpec> belts;
   std::optional<CompareSpec> compare;
+  std::optional<TilesSpec> tiles;
   std::optional<PanelSpec> panel;
   std::vector<ObjectSpec> objects;
   std::optional<Seat2Spec> seat2;

@@ -168,20 +168,34 @@ Mesh BackdropGrid(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& origin,
   return m;
 }
 
-render::DrawList RenderSetup::At(double t) const {
-  render::Camera c = camera.front().At(t);
+namespace {
+render::Camera Followed(render::Camera c, const render::FollowPath& follow, double t) {
   if (!follow.empty()) {
     const Eigen::Vector3d d = follow.At(t);
     c.eye += d;
     c.target += d;
   }
-  return render::BuildDrawList(model, t, frame, c, style);
+  return c;
+}
+}  // namespace
+
+render::DrawList RenderSetup::At(double t) const {
+  return render::BuildDrawList(model, t, frame, Followed(camera.front().At(t), follow, t), style);
+}
+
+render::DrawList RenderSetup::AtTile(std::size_t i, double t) const {
+  const Tile& tile = tiles.at(i);
+  return render::BuildDrawList(model, t, frame, Followed(tile.camera.front().At(t), follow, t),
+                               tile.style);
 }
 
 FrameRenderer::FrameRenderer(const RenderSetup& setup)
     : setup_(setup),
       renderer_(std::make_unique<render::Renderer>(render::RendererOptions{
-          static_cast<int>(setup.view_area.width), static_cast<int>(setup.view_area.height),
+          static_cast<int>(setup.tiles.empty() ? setup.view_area.width
+                                               : setup.tiles.front().area.width),
+          static_cast<int>(setup.tiles.empty() ? setup.view_area.height
+                                               : setup.tiles.front().area.height),
           setup.output.antialias})) {
   for (const Mesh& mesh : setup.meshes) renderer_->AddMesh(mesh);
   if (!setup.panel.empty()) {
@@ -192,31 +206,70 @@ FrameRenderer::FrameRenderer(const RenderSetup& setup)
   const OverlaySpec& o = setup.overlay;
   if (o.time || o.frame || !o.title.empty() || !setup.legend.empty())
     text_ = std::make_unique<render::TextOverlay>(setup.output.height, setup.style.background);
+  if (!setup.tiles.empty())
+    tile_text_ = std::make_unique<render::TextOverlay>(
+        static_cast<int>(std::max(setup.tiles.front().area.height, 0.6 * setup.output.height)),
+        setup.style.background);
 }
 
 FrameRenderer::~FrameRenderer() = default;
 
 void FrameRenderer::Draw(double t, std::int64_t frame, Image* out) {
-  if (plots_.empty()) {
-    renderer_->Draw(setup_.At(t), out);
-  } else {
-    // The 3-D view drawn apart and copied in, then the plots with the cursor at t.
-    const int w = setup_.output.width, h = setup_.output.height;
-    if (out->width != w || out->height != h) *out = Image(w, h);
-    renderer_->Draw(setup_.At(t), &view_);
-    const int vx = static_cast<int>(setup_.view_area.x), vy = static_cast<int>(setup_.view_area.y);
+  const int w = setup_.output.width, h = setup_.output.height;
+  const Eigen::Vector3f& bg = setup_.style.background;
+  const std::uint8_t fill[4] = {static_cast<std::uint8_t>(std::lround(bg.x() * 255)),
+                                static_cast<std::uint8_t>(std::lround(bg.y() * 255)),
+                                static_cast<std::uint8_t>(std::lround(bg.z() * 255)), 255};
+  auto fill_area = [&](const render::PlotArea& a) {
+    for (int y = static_cast<int>(a.y); y < static_cast<int>(a.y + a.height); ++y)
+      for (int x = static_cast<int>(a.x); x < static_cast<int>(a.x + a.width); ++x)
+        std::memcpy(out->Pixel(x, y), fill, 4);
+  };
+  auto copy_in = [&](const render::PlotArea& a) {
+    const int vx = static_cast<int>(a.x), vy = static_cast<int>(a.y);
     const std::size_t row = static_cast<std::size_t>(view_.width) * 4;
     for (int y = 0; y < view_.height; ++y)
       std::memcpy(out->Pixel(vx, vy + y), view_.Pixel(0, y), row);
+  };
+  if (!setup_.tiles.empty()) {
+    // Each tile drawn apart, labelled in its corner and copied into its place; what the tiles
+    // leave of the view area (a pixel or two) in the background colour.
+    if (out->width != w || out->height != h) *out = Image(w, h);
+    fill_area(setup_.view_area);
+    for (std::size_t i = 0; i < setup_.tiles.size(); ++i) {
+      renderer_->Draw(setup_.AtTile(i, t), &view_);
+      if (!setup_.tiles[i].label.empty())
+        tile_text_->Draw({{setup_.tiles[i].label, render::TextAnchor::kBottomRight}}, &view_);
+      copy_in(setup_.tiles[i].area);
+    }
+    // Hairlines between the tiles, a little darker (or lighter) than the background.
+    const float luminance = 0.2126f * bg.x() + 0.7152f * bg.y() + 0.0722f * bg.z();
+    const float ink = luminance > 0.5f ? 0.0f : 1.0f;
+    std::uint8_t line[4];
+    for (int c = 0; c < 3; ++c)
+      line[c] = static_cast<std::uint8_t>(std::lround((0.75f * bg[c] + 0.25f * ink) * 255));
+    line[3] = 255;
+    for (const auto& tile : setup_.tiles) {
+      const int x0 = static_cast<int>(tile.area.x), y0 = static_cast<int>(tile.area.y);
+      const int x1 = static_cast<int>(tile.area.x + tile.area.width),
+                y1 = static_cast<int>(tile.area.y + tile.area.height);
+      if (x0 > static_cast<int>(setup_.view_area.x))
+        for (int y = y0; y < y1; ++y) std::memcpy(out->Pixel(x0, y), line, 4);
+      if (y0 > static_cast<int>(setup_.view_area.y))
+        for (int x = x0; x < x1; ++x) std::memcpy(out->Pixel(x, y0), line, 4);
+    }
+  } else if (plots_.empty()) {
+    renderer_->Draw(setup_.At(t), out);
+  }
+  if (!plots_.empty()) {
+    // The 3-D view drawn apart and copied in, then the plots with the cursor at t.
+    if (out->width != w || out->height != h) *out = Image(w, h);
+    if (setup_.tiles.empty()) {
+      renderer_->Draw(setup_.At(t), &view_);
+      copy_in(setup_.view_area);
+    }
     // The panel's background (the gaps between the plots), then the plots.
-    const Eigen::Vector3f& bg = setup_.style.background;
-    const std::uint8_t fill[4] = {static_cast<std::uint8_t>(std::lround(bg.x() * 255)),
-                                  static_cast<std::uint8_t>(std::lround(bg.y() * 255)),
-                                  static_cast<std::uint8_t>(std::lround(bg.z() * 255)), 255};
-    const render::PlotArea& pa = setup_.panel_area;
-    for (int y = static_cast<int>(pa.y); y < static_cast<int>(pa.y + pa.height); ++y)
-      for (int x = static_cast<int>(pa.x); x < static_cast<int>(pa.x + pa.width); ++x)
-        std::memcpy(out->Pixel(x, y), fill, 4);
+    fill_area(setup_.panel_area);
     render::PlotStyle style;
     style.font = std::max(9.0, 12.0 * h / 720.0);
     style.line_width = 1.5 * std::max(1.0, h / 720.0);
@@ -414,6 +467,44 @@ RenderSetup PrepareRender(const LoadedScene& scene) {
   const std::vector<render::CameraKey> keys = ResolveKeys(spec.camera, scene.range);
   setup.camera.emplace_back(keys, render::Lens{spec.camera.perspective, spec.camera.fov_deg},
                             framing, aspect);
+  // Multi-view: the view area split into equal tiles, each the scene's camera with its view's
+  // changes, fitted to the same framing at its own aspect.
+  if (const auto& tiles = spec.tiles) {
+    const int tw = static_cast<int>(setup.view_area.width) / tiles->columns;
+    const int th = static_cast<int>(setup.view_area.height) / tiles->rows;
+    if (tw < 16 || th < 16)
+      throw Error(spec.file.string(), tiles->line,
+                  "tiles: a " + std::to_string(static_cast<int>(setup.view_area.width)) + "x" +
+                      std::to_string(static_cast<int>(setup.view_area.height)) +
+                      " view is too small for " + std::to_string(tiles->columns) + "x" +
+                      std::to_string(tiles->rows) + " tiles");
+    for (std::size_t i = 0; i < tiles->views.size(); ++i) {
+      const TileSpec& v = tiles->views[i];
+      CameraSpec c = spec.camera;
+      if (v.preset) {
+        c.preset = *v.preset;
+        c.azimuth_deg = c.elevation_deg = 0;  // a preset's own view, as on the command line
+      }
+      if (v.zoom) c.zoom = *v.zoom;
+      if (v.azimuth_deg) c.azimuth_deg = *v.azimuth_deg;
+      if (v.elevation_deg) c.elevation_deg = *v.elevation_deg;
+      if (v.perspective) c.perspective = *v.perspective;
+      RenderSetup::Tile tile;
+      const int col = static_cast<int>(i) % tiles->columns,
+                row = static_cast<int>(i) / tiles->columns;
+      tile.area = {setup.view_area.x + col * tw, setup.view_area.y + row * th,
+                   static_cast<double>(tw), static_cast<double>(th)};
+      tile.camera.emplace_back(ResolveKeys(c, scene.range), render::Lens{c.perspective, c.fov_deg},
+                               framing, static_cast<double>(tw) / th);
+      tile.style = setup.style;
+      if (v.mode)
+        tile.style.mode = *v.mode == ViewMode::kShaded      ? render::Mode::kShaded
+                          : *v.mode == ViewMode::kWireframe ? render::Mode::kWireframe
+                                                            : render::Mode::kHiddenLine;
+      tile.label = v.label.value_or(c.preset);
+      setup.tiles.push_back(std::move(tile));
+    }
+  }
 
   if (spec.view.grid && !setup.bounds.isEmpty()) {
     const Eigen::AlignedBox3d& b = setup.bounds;
@@ -443,7 +534,7 @@ RenderSetup PrepareRender(const LoadedScene& scene) {
     // scene shows the excursions instead. Only for a camera that does not move.
     const render::CameraKey& k = keys.front();
     if (keys.size() == 1 && !k.explicit_eye && std::abs(k.elevation_deg) < 30 &&
-        setup.follow.empty()) {
+        setup.follow.empty() && setup.tiles.empty()) {
       const Eigen::Vector3d to_eye = render::EyeDirection(k.azimuth_deg, 0);
       const Eigen::Vector3d across = Eigen::Vector3d(-to_eye.y(), to_eye.x(), 0).normalized();
       double far = 1e300;

@@ -35,7 +35,19 @@ struct RenderSetup {
   std::vector<render::Plot> panel;
   render::PlotArea view_area, panel_area;
 
+  /// Multi-view (`tiles:`): each tile's place in the view area, camera, style and label; empty:
+  /// one view, `camera` and `style`.
+  struct Tile {
+    render::PlotArea area;
+    std::vector<render::CameraPath> camera;  ///< exactly one
+    render::Style style;
+    std::string label;
+  };
+  std::vector<Tile> tiles;
+
   render::DrawList At(double t) const;
+  /// Tile i's draw list at time t.
+  render::DrawList AtTile(std::size_t i, double t) const;
 };
 
 /// Draws frames of a prepared scene, overlays included; one GL context for all of them.
@@ -51,7 +63,8 @@ class FrameRenderer {
   const RenderSetup& setup_;
   std::unique_ptr<render::Renderer> renderer_;
   std::unique_ptr<render::TextOverlay> text_;
-  Image view_;  ///< the 3-D view when a panel shares the frame
+  std::unique_ptr<render::TextOverlay> tile_text_;  ///< the tiles' labels, sized for a tile
+  Image view_;  ///< the 3-D view (or a tile) when a panel or other tiles share the frame
   std::vector<render::Plot> plots_;
   std::vector<render::PlotArea> plot_areas_;
 };
