@@ -47,11 +47,12 @@ void YamlReader::ForEach(
       Fail(entry.first, "key '" + key + "' repeats line " + std::to_string(it->second));
     if (!IsOneOf(key, allowed)) {
       std::string message = "unknown key '" + key + "' in " + std::string(where);
-      if (const auto near = NearestWord(key, allowed))
+      const auto near = NearestWord(key, allowed);
+      if (near)
         message += " (did you mean '" + *near + "'?)";
       else
         message += " (known keys: " + Join(allowed) + ")";
-      Fail(entry.first, message);
+      throw UnknownKeyError(name_, Line(entry.first), message, key, near.value_or(""));
     }
     handle(key, entry.second);
   }

@@ -20,6 +20,20 @@
 
 namespace crashreel {
 
+/// A key that a map does not take (thrown by YamlReader::ForEach): the key, and the nearest one
+/// the map takes (empty when none is near), for callers that address keys by path (studies).
+class UnknownKeyError : public Error {
+ public:
+  UnknownKeyError(const std::string& file, int line, const std::string& message, std::string key,
+                  std::string nearest)
+      : Error(file, line, message), key_(std::move(key)), nearest_(std::move(nearest)) {}
+  const std::string& key() const { return key_; }
+  const std::string& nearest() const { return nearest_; }
+
+ private:
+  std::string key_, nearest_;
+};
+
 class YamlReader {
  public:
   /// Reads and parses a file whose top level must be a map.

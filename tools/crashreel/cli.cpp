@@ -30,9 +30,11 @@
 #include "tools/crashreel/injury_commands.hpp"
 #include "tools/crashreel/iso_mme_command.hpp"
 #include "tools/crashreel/marker_info.hpp"
+#include "tools/crashreel/movie.hpp"
 #include "tools/crashreel/opensim_info.hpp"
 #include "tools/crashreel/plot_command.hpp"
 #include "tools/crashreel/simulate_command.hpp"
+#include "tools/crashreel/study_command.hpp"
 
 namespace crashreel::cli {
 
@@ -66,6 +68,14 @@ constexpr const char* kUsage =
     "           [--iso-mme]                 also RUN_DIR/iso-mme/<title>.mme + Channel/ (ISO/TS "
     "13499)\n"
     "           [--c3d]                     also RUN_DIR/targets.c3d: the head's film targets\n"
+    "  study STUDY.yaml -o DIR [-j N]       a parametric study (assets/studies/*.yaml): variants\n"
+    "        [--quiet]                      in parallel processes (default: all cores) as run\n"
+    "                                       folders DIR/variants/<k>/, study.csv, study.json,\n"
+    "                                       plots/, contact-sheet.png; a rerun resumes\n"
+    "        [--collect]                    only the tables, plots and sheet from DIR as it is\n"
+    "        [--slurm [--dry-run]]          a Slurm job array and a dependent collect job:\n"
+    "        [--chunk C] [--max-running K]  C variants per task, at most K tasks at once,\n"
+    "        [--partition P] [--time T] [--mem M] [--account A] [--sbatch --opt=value ...]\n"
     "  import FILE -o RUN_DIR               a test, marker or other tool's file as a run folder\n"
     "         [--format F] [--map MAP.yaml] (poses.csv, channels.csv, points.csv, events.csv,\n"
     "         [--seat S] [--object O]       scene.yaml); formats: README \"Data from other "
@@ -346,6 +356,8 @@ int Still(const Arguments& a, std::ostream& out, std::ostream& err) {
   return 0;
 }
 
+}  // namespace
+
 // `shown` is the name printed for `output` (the demo renders into a staging folder).
 void RenderMovie(const LoadedScene& scene, const RenderSetup& setup, const Timeline& timeline,
                  const std::string& output, const std::string& shown, std::ostream& out,
@@ -384,6 +396,8 @@ void RenderMovie(const LoadedScene& scene, const RenderSetup& setup, const Timel
                 FormatTime(timeline.TimeOf(n - 1)).c_str(), static_cast<double>(n) / seconds);
   out << shown << line;
 }
+
+namespace {
 
 int Render(const Arguments& a, std::ostream& out, std::ostream& err) {
   const LoadedScene scene = LoadWithOverrides(a, "render", err);
@@ -581,15 +595,7 @@ int Demo(const Arguments& a, std::ostream& out, std::ostream& err) {
   FrameRenderer renderer(setup);
   const double t0 = scene.range.start, t1 = scene.range.end;
   // The pose sample where the head is furthest forward in the sled frame.
-  const int head =
-      static_cast<int>(std::find(run.segment_names.begin(), run.segment_names.end(), "head") -
-                       run.segment_names.begin());
-  double t_excursion = t0, best = -1e9;
-  for (std::size_t k = 0; k < run.pose_times.size(); ++k)
-    if (run.pose_position[k][head].x() > best) {
-      best = run.pose_position[k][head].x();
-      t_excursion = run.pose_times[k];
-    }
+  const double t_excursion = HeadExcursionTime(run);
   std::vector<std::pair<std::string, double>> stills = {{"start", t0},
                                                         {"max-head-excursion", t_excursion}};
   if (run.head_strike.happened) stills.push_back({"head-strike", run.head_strike.time});
@@ -654,6 +660,8 @@ int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
       return Demo(Parse(command, args, {{"--output", true}, {"--quiet", false}}), out, err);
     if (command == "simulate")
       return SimulateCommand(Parse(command, args, SimulateFlags()), out, err, AssetDir());
+    if (command == "study")
+      return StudyCommand(Parse(command, args, StudyFlags()), out, err, AssetDir());
     if (command == "import")
       return ImportCommand(Parse(command, args, ImportFlags()), out, err, AssetDir());
     if (command == "plot") return PlotCommand(Parse(command, args, PlotFlags()), out, err);
@@ -661,8 +669,9 @@ int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     if (command == "criteria")
       return CriteriaCommand(Parse(command, args, CriteriaFlags()), out, err);
     if (command == "padding") return PaddingCommand(Parse(command, args, PaddingFlags()), out);
-    std::vector<std::string_view> commands = {"demo",     "render",  "still",    "info",   "hic",
-                                              "criteria", "padding", "simulate", "import", "plot"};
+    std::vector<std::string_view> commands = {"demo",   "render",   "still",   "info",
+                                              "hic",    "criteria", "padding", "simulate",
+                                              "import", "plot",     "study"};
     std::string message = "unknown command '" + command + "'";
     if (const auto near = NearestWord(command, commands))
       message += " (did you mean '" + *near + "'?)";

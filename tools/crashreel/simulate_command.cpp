@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -42,6 +44,17 @@ DocValue ContactJson(const dynamics::HeadContact& c) {
       .Set("t", Sig(c.time))
       .Set("speed_ft_s", Sig(c.speed / (12 * kInch)))
       .Set("contact_end", Sig(c.end));
+}
+
+// The deepest penetration of the head into the surface it struck (the padding's crush, the
+// seed's "panel deflection"): the peak of its <surface>_head_<ellipse>_deflection channels.
+double StrikeDeflection(const dynamics::RunResult& r) {
+  double peak = 0;
+  const std::string prefix = r.head_strike.with + "_head_";
+  for (const Channel& c : r.channels)
+    if (c.name.rfind(prefix, 0) == 0 && c.name.ends_with("_deflection"))
+      for (double v : c.values) peak = std::max(peak, v);
+  return peak;
 }
 
 // The peak of a channel in `unit` (0 when the run has no such channel).
@@ -94,6 +107,78 @@ const char* OccupantText(const std::string& occupant) {
 
 std::vector<Flag> SimulateFlags() {
   return {{"--output", true}, {"--quiet", false}, {"--iso-mme", false}, {"--c3d", false}};
+}
+
+const std::vector<std::string>& SummaryFigures() {
+  static const std::vector<std::string> figures = {"duration_s",
+                                                   "hic36.hic",
+                                                   "hic36.t1",
+                                                   "hic36.t2",
+                                                   "si",
+                                                   "head_clip3ms_g",
+                                                   "chest_clip3ms_g",
+                                                   "peaks.head_g",
+                                                   "peaks.chest_g",
+                                                   "peaks.pelvis_g",
+                                                   "peaks.lap_belt_lb",
+                                                   "peaks.shoulder_belt_lb",
+                                                   "peaks.lumbar_compression_lb",
+                                                   "far.pass",
+                                                   "far.hic",
+                                                   "far.lumbar_compression",
+                                                   "far.upper_torso_strap",
+                                                   "max_head_excursion_in",
+                                                   "head_strike.t",
+                                                   "head_strike.speed_ft_s",
+                                                   "head_strike.contact_end",
+                                                   "head_strike.max_deflection_in",
+                                                   "head_knee_contact.t",
+                                                   "head_knee_contact.speed_ft_s",
+                                                   "head_knee_contact.contact_end",
+                                                   "energy_residual_of_peak_ke"};
+  return figures;
+}
+
+DocValue SummaryFigure(const DocValue& summary, const std::string& figure) {
+  if (figure.rfind("far.", 0) == 0 && figure != "far.pass") {
+    const DocValue* far = summary.Find("far");
+    const DocValue* checks = far ? far->Find("checks") : nullptr;
+    if (!checks || checks->type() != DocValue::Type::kArray) return nullptr;
+    for (const DocValue& c : checks->Items()) {
+      const DocValue* measure = c.Find("measure");
+      if (!measure || measure->type() != DocValue::Type::kString) continue;
+      std::string slug = "far.";
+      for (char ch : measure->AsString())
+        slug += ch == ' ' || ch == '-' ? '_' : static_cast<char>(std::tolower(ch));
+      if (slug == figure && c.Find("value")) return *c.Find("value");
+    }
+    return nullptr;
+  }
+  const DocValue* v = &summary;
+  std::size_t start = 0;
+  while (v && v->type() == DocValue::Type::kObject) {
+    const std::size_t dot = figure.find('.', start);
+    v = v->Find(figure.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  if (!v || (v->type() != DocValue::Type::kNumber && v->type() != DocValue::Type::kBool))
+    return nullptr;
+  return *v;
+}
+
+double HeadExcursionTime(const dynamics::RunResult& run) {
+  const auto head = static_cast<std::size_t>(
+      std::find(run.segment_names.begin(), run.segment_names.end(), "head") -
+      run.segment_names.begin());
+  double t = run.pose_times.empty() ? 0 : run.pose_times.front(), best = -1e300;
+  if (head >= run.segment_names.size()) return t;
+  for (std::size_t k = 0; k < run.pose_times.size(); ++k)
+    if (run.pose_position[k][head].x() > best) {
+      best = run.pose_position[k][head].x();
+      t = run.pose_times[k];
+    }
+  return t;
 }
 
 crashreel::Run IsoMmeChannels(const crashreel::Run& run) {
@@ -215,7 +300,10 @@ dynamics::RunResult WriteRun(const dynamics::SimulationConfig& config, const std
                             .Set("lumbar_compression_lb", Sig(s.lumbar_compression_lb)))
           .Set("far", DocValue::Object().Set("pass", s.far_pass).Set("checks", checks))
           .Set("max_head_excursion_in", Sig(r.head_excursion / kInch))
-          .Set("head_strike", ContactJson(r.head_strike))
+          .Set("head_strike", r.head_strike.happened
+                                  ? ContactJson(r.head_strike)
+                                        .Set("max_deflection_in", Sig(StrikeDeflection(r) / kInch))
+                                  : DocValue(nullptr))
           .Set("head_knee_contact", ContactJson(r.head_knee))
           .Set("energy_residual_of_peak_ke", Sig(r.energy_error))
           .Set("warnings", warnings);

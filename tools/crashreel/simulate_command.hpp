@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "io/doc_value.hpp"
 #include "sim/dynamics/simulation.hpp"
 #include "sim/kinematics/run.hpp"
 #include "tools/crashreel/args.hpp"
@@ -46,6 +47,17 @@ dynamics::RunResult WriteRun(const dynamics::SimulationConfig& config, const std
                              const std::string& source, const std::filesystem::path& dir,
                              const std::filesystem::path& assets, bool progress,
                              RunSummary* summary, bool iso_mme = false, bool c3d = false);
+
+/// The figures of a summary.json a study can tabulate and plot: dotted paths of its numbers and
+/// booleans (hic36.hic, peaks.head_g, max_head_excursion_in, head_strike.t, far.pass...), and
+/// `far.<measure>` for the value of a FAR check (far.hic, far.lumbar_compression,
+/// far.upper_torso_strap): the measure's name in lower case, spaces as underscores.
+const std::vector<std::string>& SummaryFigures();
+/// A figure of a parsed summary.json; null when the run has none (no head strike, no FAR HIC).
+DocValue SummaryFigure(const DocValue& summary, const std::string& figure);
+
+/// The instant the head centre is furthest forward in the sled frame (a pose sample's time).
+double HeadExcursionTime(const dynamics::RunResult& run);
 
 /// The run's channels that have an ISO/TS 13499 code, coded: the occupant is the dummy at seat
 /// position 1 of test object 1 (a sled test's single test object, as full-scale tests number
