@@ -180,7 +180,7 @@ std::vector<StudyVariant> ExpandStudy(const StudySpec& spec) {
 }
 
 StudySpec ParseStudy(const std::string& text, const fs::path& file,
-                     const std::vector<std::string>& figures) {
+                     const std::vector<std::string>& figures, bool check_values) {
   const YamlReader r(text, file.string());
   StudySpec s;
   s.file = file;
@@ -261,7 +261,7 @@ StudySpec ParseStudy(const std::string& text, const fs::path& file,
   if (!base_node) r.Fail(r.root(), "the study needs a base: the simulation config it varies");
   // The base on its own: its own errors name its own file.
   const std::string base_text = ReadTextFile(s.base.string());
-  (void)ParseSimConfig(base_text, s.base.string());
+  if (check_values) (void)ParseSimConfig(base_text, s.base.string());
 
   if (!vary) r.Fail(r.root(), "the study needs vary: the key paths and their values");
   if (!vary->IsMap() || vary->size() == 0)
@@ -320,7 +320,7 @@ StudySpec ParseStudy(const std::string& text, const fs::path& file,
     }
     // Each value alone on the base, through the config reader.
     const std::vector<std::string> parts = Split(p.path);
-    for (std::size_t i = 0; i < p.values.size(); ++i) {
+    for (std::size_t i = 0; check_values && i < p.values.size(); ++i) {
       try {
         (void)ParseSimConfig(ApplyKeyPaths(base_text, s.base, {{p.path, p.values[i]}}),
                              s.base.string());
@@ -415,8 +415,9 @@ StudySpec ParseStudy(const std::string& text, const fs::path& file,
   return s;
 }
 
-StudySpec ReadStudy(const fs::path& file, const std::vector<std::string>& figures) {
-  return ParseStudy(ReadTextFile(file.string()), file, figures);
+StudySpec ReadStudy(const fs::path& file, const std::vector<std::string>& figures,
+                    bool check_values) {
+  return ParseStudy(ReadTextFile(file.string()), file, figures, check_values);
 }
 
 }  // namespace crashreel

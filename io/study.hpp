@@ -74,9 +74,13 @@ struct StudyVariant {
 
 /// Reads and checks a study; `figures` are the result names a run's summary has (a result or
 /// plot naming another is refused with the nearest). Throws crashreel::Error "file:line: ...".
-StudySpec ReadStudy(const std::filesystem::path& file, const std::vector<std::string>& figures);
+/// `check_values` false skips reading each value on the base (what a study's own variant
+/// processes do: the study was checked when it started; a value refused then is that variant's
+/// failure).
+StudySpec ReadStudy(const std::filesystem::path& file, const std::vector<std::string>& figures,
+                    bool check_values = true);
 StudySpec ParseStudy(const std::string& text, const std::filesystem::path& file,
-                     const std::vector<std::string>& figures);
+                     const std::vector<std::string>& figures, bool check_values = true);
 
 /// The variants in order: the grid (the first parameter slowest) or the zip.
 std::vector<StudyVariant> ExpandStudy(const StudySpec& spec);

@@ -8,16 +8,20 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "io/json.hpp"
 #include "io/png.hpp"
+#include "io/study.hpp"
 #include "tests/test_support.hpp"
 #include "tests/tools/cli_runner.hpp"
+#include "tools/crashreel/simulate_command.hpp"
 
 namespace crashreel {
 namespace {
@@ -129,6 +133,28 @@ TEST(StudyCommand, TablesIdenticalWhateverJobsAndAFailureRecorded) {
   EXPECT_GT(crush(0), crush(1));
   EXPECT_GT(crush(1), crush(3));
   EXPECT_GT(crush(3), 0.1);
+  // The figures a study can name are the summary's: every number and boolean of a run's
+  // summary.json (outside lists) is one, and each resolves on this run that struck the bulkhead
+  // with a lap belt (no shoulder strap, no head-knee contact).
+  const DocValue summary0 =
+      ParseJson(test::Slurp(dir / "j1" / "variants" / "0" / "summary.json"), "summary.json");
+  const std::vector<std::string>& figures = cli::SummaryFigures();
+  std::function<void(const DocValue&, const std::string&)> walk = [&](const DocValue& v,
+                                                                      const std::string& at) {
+    if (v.type() == DocValue::Type::kObject) {
+      for (const auto& [key, member] : v.Members()) walk(member, at.empty() ? key : at + "." + key);
+    } else if (v.type() == DocValue::Type::kNumber || v.type() == DocValue::Type::kBool) {
+      EXPECT_NE(std::find(figures.begin(), figures.end(), at), figures.end()) << at;
+    }
+  };
+  walk(summary0, "");
+  for (const std::string& f : figures)
+    if (f.rfind("head_knee_contact.", 0) != 0 && f != "far.upper_torso_strap") {
+      EXPECT_FALSE(cli::SummaryFigure(summary0, f).IsNull()) << f;
+    }
+  EXPECT_EQ(cli::SummaryFigure(summary0, "far.hic").AsNumber(),
+            rows[0].Find("results")->Find("far.hic")->AsNumber());
+
   // The plot, as PNG and SVG.
   EXPECT_GT(fs::file_size(dir / "j1" / "plots" / "far.hic+head_strike.t-vs-ahead.contact.A_lb.png"),
             1000u);
@@ -221,6 +247,19 @@ TEST(StudyCommand, BadInputWritesNothing) {
       {"study", (dir / "study.yaml").string(), "-o", (dir / "out").string(), "--dry-run"});
   EXPECT_EQ(dry.code, 1);
   EXPECT_THAT(dry.err, HasSubstr("--dry-run goes with --slurm"));
+}
+
+TEST(StudyCommand, ShippedStudiesRead) {
+  int studies = 0;
+  for (const auto& e : fs::directory_iterator(test::SourcePath("assets/studies"))) {
+    SCOPED_TRACE(e.path().string());
+    const StudySpec spec = ReadStudy(e.path(), cli::SummaryFigures());
+    EXPECT_GE(ExpandStudy(spec).size(), 5u);
+    EXPECT_FALSE(spec.plots.empty());
+    EXPECT_FALSE(spec.stills.empty());
+    ++studies;
+  }
+  EXPECT_EQ(studies, 4);
 }
 
 TEST(StudyCommand, SlurmDryRunScripts) {

@@ -443,11 +443,20 @@ void Collect(const StudySpec& spec, const std::vector<StudyVariant>& variants, c
       plot.y_label = y;
       plot.x_label = sp.x;
       plot.x_scale = 1;
+      // The x axis spans the parameter's values, with or without a figure at each.
+      for (const std::string& value : spec.parameters[px].values)
+        if (const auto x = ParseDouble(value)) {
+          plot.t_min = std::min(plot.t_min.value_or(*x), *x);
+          plot.t_max = std::max(plot.t_max.value_or(*x), *x);
+        }
       std::map<std::string, std::size_t> group_of;
+      std::vector<std::string> without;  // the x values of variants without this figure
       for (const StudyVariant& v : variants) {
         const Row& row = rows[static_cast<std::size_t>(v.index)];
         const auto x = ParseDouble(v.values[px]);
         const auto value = Numeric(row.results[ry]);
+        if (!value && std::find(without.begin(), without.end(), v.values[px]) == without.end())
+          without.push_back(v.values[px]);
         if (row.status != "ok" || !x || !value) continue;
         std::string group;
         if (!spec.zip)
@@ -470,7 +479,15 @@ void Collect(const StudySpec& spec, const std::vector<StudyVariant>& variants, c
         }
         s = sorted;
       }
-      if (plot.series.empty()) plot.notes.push_back("no variant has this figure");
+      if (plot.series.empty())
+        plot.notes.push_back("no variant has this figure");
+      else if (!without.empty()) {
+        std::string shown;
+        for (std::size_t i = 0; i < without.size() && i < 8; ++i)
+          shown += (i ? ", " : "") + without[i];
+        if (without.size() > 8) shown += ", ...";
+        plot.notes.push_back("none at " + sp.x.substr(sp.x.rfind('.') + 1) + " = " + shown);
+      }
       if (plot.series.size() == 1) plot.legend = false;
       panels.push_back(std::move(plot));
     }
@@ -615,7 +632,10 @@ int StudyCommand(const Arguments& a, std::ostream& out, std::ostream& err, const
   if (!output) throw UsageError("study needs -o DIR");
   if (a.Has("-j") && a.Has("--jobs")) throw UsageError("give -j or --jobs, not both");
   const fs::path study = a.positional[0];
-  const StudySpec spec = ReadStudy(study, SummaryFigures());
+  // The variants' own processes (--task) and --collect take the study as checked when it
+  // started.
+  const StudySpec spec =
+      ReadStudy(study, SummaryFigures(), !a.Has("--task") && !a.Has("--collect"));
   const std::vector<StudyVariant> variants = ExpandStudy(spec);
   const fs::path dir = *output;
   const bool progress = !a.Has("--quiet");
