@@ -84,3 +84,11 @@ crashreel_test_suite(module_rules_tests SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/modu
 file(GLOB validation_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/*_test.cpp)
 crashreel_test_suite(validation_tests LABEL validation SOURCES ${validation_tests}
                      LIBS crashreel_io crashreel_dynamics crashreel_injury)
+
+# `crashreel study --slurm` on a private single-node Slurm cluster on localhost (label `slurm`):
+# skipped, with its reason, unless run as root with Debian's Slurm and munge installed
+# (tools/bootstrap --packages slurm; .ci/run installs them).
+add_test(NAME StudySlurm.PrivateClusterMatchesLocalRun
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/private_cluster_test.sh $<TARGET_FILE:crashreel>)
+set_tests_properties(StudySlurm.PrivateClusterMatchesLocalRun PROPERTIES
+                     LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 900)
