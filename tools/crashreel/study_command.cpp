@@ -226,11 +226,10 @@ struct Child {
   std::chrono::steady_clock::time_point started;
 };
 
-// Runs the variants `todo` in up to `jobs` child processes (this program, `--task K`).
+// Runs the variants `todo` in up to `jobs` child processes (forks of this one).
 void RunLocal(const StudySpec& spec, const std::vector<StudyVariant>& variants,
               const std::vector<std::string>& configs, const std::vector<int>& todo,
-              const fs::path& study, const fs::path& dir, int jobs, bool progress, int skipped) {
-  const fs::path program = Program();
+              const fs::path& dir, const fs::path& assets, int jobs, bool progress, int skipped) {
   std::map<pid_t, Child> running;
   std::size_t next = 0, done = 0;
   int failed = 0;
@@ -274,24 +273,35 @@ void RunLocal(const StudySpec& spec, const std::vector<StudyVariant>& variants,
     if (next < todo.size() && static_cast<int>(running.size()) < jobs) {
       const int k = todo[next++];
       const std::string log = (dir / "variants" / ("." + std::to_string(k) + ".log")).string();
-      const std::vector<std::string> args = {
-          program.string(), "study",  study.string(),    "-o",
-          dir.string(),     "--task", std::to_string(k), "--quiet"};
-      std::vector<char*> argv;
-      for (const std::string& s : args) argv.push_back(const_cast<char*>(s.c_str()));
-      argv.push_back(nullptr);
-      posix_spawn_file_actions_t actions;
-      posix_spawn_file_actions_init(&actions);
-      posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-      posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-      posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                       0644);
-      pid_t pid = 0;
-      const int rc = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
-      posix_spawn_file_actions_destroy(&actions);
-      if (rc != 0) {
+      // A forked copy of this process runs the variant: no exec, so no second start-up of the
+      // program and its libraries (about 190 ms of CPU each here, measured with
+      // `crashreel --version`). This process has no other threads when it forks.
+      std::fflush(nullptr);
+      const pid_t pid = ::fork();
+      if (pid < 0) {
+        const int e = errno;
         stop_all();
-        throw Error(program.string() + ": cannot start a variant's process: " + std::strerror(rc));
+        throw Error("cannot start a variant's process: " + std::string(std::strerror(e)));
+      }
+      if (pid == 0) {
+        const int null_fd = ::open("/dev/null", O_RDWR);
+        const int log_fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (null_fd >= 0) ::dup2(null_fd, 0), ::dup2(null_fd, 1);
+        if (log_fd >= 0) ::dup2(log_fd, 2);
+        int code = 0;
+        try {
+          RunVariant(spec, variants[static_cast<std::size_t>(k)], dir, assets);
+        } catch (const Interrupted&) {
+          code = 128 + g_interrupted.load();
+        } catch (const Error& e) {
+          std::fprintf(stderr, "crashreel: %s\n", e.what());
+          code = 1;
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "crashreel: internal error: %s\n", e.what());
+          code = 2;
+        }
+        std::fflush(nullptr);
+        ::_exit(code);
       }
       running[pid] = {k, std::chrono::steady_clock::now()};
       report(false);
@@ -733,7 +743,7 @@ int StudyCommand(const Arguments& a, std::ostream& out, std::ostream& err, const
   if (progress && skipped > 0)
     std::fprintf(stderr, "study: %d of %d variants finished before; running %zu\n", skipped, n,
                  todo.size());
-  RunLocal(spec, variants, configs, todo, study, dir, jobs, progress, skipped);
+  RunLocal(spec, variants, configs, todo, dir, assets, jobs, progress, skipped);
   Collect(spec, variants, dir, out);
   return 0;
 }

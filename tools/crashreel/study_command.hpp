@@ -2,14 +2,15 @@
 /// @file
 /// `crashreel study STUDY.yaml -o DIR [-j N]`: the variants of a study (io/study.hpp), each a
 /// run folder DIR/variants/<k>/ (config.yaml, the files of `crashreel simulate`, stills/,
-/// movie.mp4, status.json), run in parallel processes of this program; then DIR/study.csv,
+/// movie.mp4, status.json), run in parallel child processes (forks of this one: no second
+/// start-up of the program per variant); then DIR/study.csv,
 /// DIR/study.json, DIR/plots/ (PNG and SVG) and DIR/contact-sheet.png.
 ///
 /// Each variant is built in a hidden staging folder and renamed into place when complete, its
 /// status.json (ok or failed, with the message) written last; rerunning skips the variants whose
 /// folder holds a status.json and the same config.yaml. `--collect` writes the tables, plots and
 /// the contact sheet from the folders as they are; `--task N [--chunk C]` runs variants N*C ..
-/// N*C+C-1 in this process (what the child processes and Slurm array tasks do). `--slurm`
+/// N*C+C-1 in this process (what Slurm array tasks do). `--slurm`
 /// submits a job array and a collect job depending on it (`--dry-run`: prints the scripts).
 
 #include <filesystem>
