@@ -318,7 +318,11 @@ void RunLocal(const StudySpec& spec, const std::vector<StudyVariant>& variants,
     const int k = it->second.index;
     running.erase(it);
     const fs::path log = dir / "variants" / ("." + std::to_string(k) + ".log");
-    if (g_interrupted) continue;  // stopped by the interrupt: nothing recorded, rerun resumes
+    if (g_interrupted) {  // stopped by the interrupt: nothing recorded, a rerun resumes
+      std::error_code ec;
+      fs::remove(log, ec);
+      continue;
+    }
     if (!Finished(dir, k, configs[static_cast<std::size_t>(k)])) {
       std::string text = Slurp(log);
       while (!text.empty() && text.back() == '\n') text.pop_back();
