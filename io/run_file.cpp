@@ -6,9 +6,11 @@
 #include <cstdio>
 #include <map>
 
+#include "io/binout.hpp"
 #include "io/c3d.hpp"
 #include "io/csv_map.hpp"
 #include "io/iso_mme.hpp"
+#include "io/lsdyna_ascii.hpp"
 #include "io/opensim_model.hpp"
 #include "io/opensim_storage.hpp"
 #include "io/output_file.hpp"
@@ -75,8 +77,8 @@ std::string Num(double v) {
 }  // namespace
 
 std::vector<std::string> RunFormatNames() {
-  return {"run", "poses", "channels", "points",  "iso-mme",
-          "c3d", "trc",   "csv-map",  "opensim", "osim"};
+  return {"run",     "poses",   "channels", "points", "iso-mme", "c3d",   "trc",
+          "csv-map", "opensim", "osim",     "nodout", "rbdout",  "binout"};
 }
 
 std::string RunFormatOf(const fs::path& path, const RunFileOptions& options) {
@@ -103,6 +105,15 @@ std::string RunFormatOf(const fs::path& path, const RunFileOptions& options) {
   if (ext == ".trc") return "trc";
   if (ext == ".mot" || ext == ".sto") return "opensim";
   if (ext == ".osim") return "osim";
+  // LS-DYNA's output files have no extension: binout by its LSDA header, the ASCII files by
+  // their names (nodout, rbdout, as LS-DYNA writes them, or any name holding their state
+  // headers).
+  if (LooksLikeBinout(path)) return "binout";
+  {
+    const std::string name = Lower(path.filename().string());
+    if (name.rfind("nodout", 0) == 0) return "nodout";
+    if (name.rfind("rbdout", 0) == 0) return "rbdout";
+  }
   if (ext == ".csv" || ext == ".txt") {
     const std::string sniffed = SniffCsv(path);
     if (!sniffed.empty()) return sniffed;
@@ -148,6 +159,14 @@ Run ReadRunFile(const fs::path& path, const RunFileOptions& options) {
   if (format == "c3d") return ReadC3d(path);
   if (format == "trc") return ReadTrc(path);
   if (format == "osim") return RunFromModelDefaults(ReadOsimModel(path));
+  if (format == "nodout" || format == "rbdout" || format == "binout") {
+    if (!options.units) ThrowLsDynaUnitsMissing(path.string());
+    if (format == "binout") return LsDynaRun(ReadBinout(path), *options.units, path.string());
+    const std::string text = ReadTextFile(path.string());
+    const LsDynaHistory h =
+        format == "nodout" ? ParseNodout(text, path.string()) : ParseRbdout(text, path.string());
+    return LsDynaRun(h, *options.units, path.string());
+  }
   if (format == "opensim") {
     const StorageTable table = ReadStorage(path);
     if (options.model) {

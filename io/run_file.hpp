@@ -17,6 +17,10 @@
 ///   opensim   an OpenSim Storage table, .mot or .sto (io/opensim_storage.hpp): coordinates
 ///             (with the model given as `model`), body kinematics, or quaternions
 ///   osim      an OpenSim model (.osim) standing in its default pose (one sample at t = 0)
+///   nodout    LS-DYNA's ASCII nodal histories (io/lsdyna_ascii.hpp): nodes as points
+///   rbdout    LS-DYNA's ASCII rigid-body histories: rigid bodies as pose tracks
+///   binout    LS-DYNA's binary output (io/binout.hpp), all its pieces: nodes and rigid bodies
+///             (the three need `units`: LS-DYNA files do not record them, io/lsdyna.hpp)
 /// Readers of other tools' files register here as they land.
 
 #include <filesystem>
@@ -25,6 +29,7 @@
 #include <vector>
 
 #include "io/channels_csv.hpp"
+#include "io/lsdyna.hpp"
 #include "io/pose_csv.hpp"
 #include "sim/kinematics/run.hpp"
 
@@ -39,6 +44,8 @@ struct RunFileOptions {
   /// The OpenSim model (.osim) a table of coordinates needs (also used by body kinematics
   /// tables for the bodies' mass centres).
   std::optional<std::filesystem::path> model;
+  /// The deck's units, which an LS-DYNA file needs and does not record (stated by the user).
+  std::optional<LsDynaUnits> units;
 };
 
 /// The names `format` accepts.

@@ -17,6 +17,25 @@ namespace {
 
 using Reader = YamlReader;
 
+// An LS-DYNA deck's units: `mm-ms-kg` or `{ length: mm, time: ms, mass: kg }`.
+LsDynaUnits ParseDeckUnits(const Reader& r, const YAML::Node& v, const std::string& where) {
+  try {
+    if (v.IsScalar()) return ParseLsDynaUnits(v.Scalar());
+    if (!v.IsMap())
+      r.Fail(v, where + " must be LENGTH-TIME-MASS (mm-ms-kg) or { length, time, mass }");
+    std::string length, time, mass;
+    r.ForEach(v, where, {"length", "time", "mass"}, [&](const std::string& k, const YAML::Node& x) {
+      (k == "length" ? length : k == "time" ? time : mass) = r.String(x, where + "." + k);
+    });
+    if (length.empty() || time.empty() || mass.empty())
+      r.Fail(v, where + " needs length, time and mass");
+    return MakeLsDynaUnits(length, time, mass);
+  } catch (const Error& e) {
+    if (!e.file().empty()) throw;
+    r.Fail(v, where + ": " + e.what());
+  }
+}
+
 // `poses: FILE` or `poses: { file: FILE, format: F, map: MAP.yaml, seat: S, object: O }`.
 RunSourceSpec ParseRunSource(const Reader& r, const YAML::Node& node, const std::string& key) {
   RunSourceSpec s;
@@ -26,9 +45,11 @@ RunSourceSpec ParseRunSource(const Reader& r, const YAML::Node& node, const std:
     return s;
   }
   bool have_file = false;
-  r.ForEach(node, key, {"file", "format", "map", "seat", "object"},
+  r.ForEach(node, key, {"file", "format", "map", "seat", "object", "units"},
             [&](const std::string& k, const YAML::Node& v) {
-              if (k == "file") {
+              if (k == "units") {
+                s.units = ParseDeckUnits(r, v, key + ".units");
+              } else if (k == "file") {
                 s.file = r.File(v, key + ".file");
                 have_file = true;
               } else if (k == "format") {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "io/lsdyna.hpp"
 #include "sim/kinematics/pose.hpp"
 
 namespace crashreel {
@@ -129,6 +130,8 @@ struct RunSourceSpec {
   std::string format;                        ///< empty: from the extension or contents
   std::optional<std::filesystem::path> map;  ///< mapping file for a foreign CSV
   std::string object, seat;                  ///< which occupant (ISO-MME)
+  /// `units:` of an LS-DYNA file (nodout, rbdout, binout): the deck's LENGTH-TIME-MASS.
+  std::optional<LsDynaUnits> units;
   int line = 0;
 };
 

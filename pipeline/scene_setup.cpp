@@ -93,6 +93,7 @@ LoadedScene LoadSceneFiles(SceneSpec spec_in) {
   options.map = spec.poses.map;
   options.seat = spec.poses.seat;
   options.object = spec.poses.object;
+  options.units = spec.poses.units;
   if (spec.model) options.model = spec.model->file;
   try {
     scene.run = ReadRunFile(default_pose ? spec.model->file : spec.poses.file, options);
@@ -111,6 +112,7 @@ LoadedScene LoadSceneFiles(SceneSpec spec_in) {
     o.map = src.map;
     o.seat = src.seat;
     o.object = src.object;
+    o.units = src.units;
     crashreel::Run markers;
     try {
       markers = ReadRunFile(src.file, o);

@@ -48,6 +48,8 @@ constexpr std::array kUnits{
     Entry{"ftlb", Quantity::kMoment, kFoot* kPoundForce},
     Entry{"kg", Quantity::kMass, 1},
     Entry{"lbm", Quantity::kMass, kPoundMass},
+    Entry{"tonne", Quantity::kMass, 1e3},  // the mass of mm-s-tonne decks (LS-DYNA)
+    Entry{"gram", Quantity::kMass, 1e-3},  // "g" is the acceleration
     Entry{"Pa", Quantity::kPressure, 1},
     Entry{"kPa", Quantity::kPressure, 1e3},
     Entry{"MPa", Quantity::kPressure, 1e6},

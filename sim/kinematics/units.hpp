@@ -52,8 +52,8 @@ struct Unit {
 /// length m, mm, cm, in, ft; angle deg, rad; velocity mps (m/s), kmph (km/h), ftps (ft/s), inps;
 /// acceleration g, mps2 (m/s^2), ftps2, inps2; angular velocity radps (rad/s), degps (deg/s);
 /// angular acceleration radps2, degps2; force N, kN, lb, lbf; moment Nm (N m, N.m), kNm, inlb,
-/// ftlb; mass kg, lbm; pressure Pa, kPa, MPa, psi; energy J, kJ; dimensionless 1, "" none.
-/// Spellings with '/', '^' and spaces ("m/s^2", "N m", "ft-lb") are accepted too.
+/// ftlb; mass kg, lbm, tonne, gram; pressure Pa, kPa, MPa, psi; energy J, kJ; dimensionless 1, ""
+/// none. Spellings with '/', '^' and spaces ("m/s^2", "N m", "ft-lb") are accepted too.
 std::optional<Unit> ParseUnit(std::string_view name);
 /// The accepted names of one quantity's units, for messages: "m, mm, cm, in, ft".
 std::string UnitNames(Quantity q);

@@ -140,7 +140,7 @@ TEST(RunFile, FormatsFromExtensionAndContents) {
     EXPECT_THAT(e.what(), HasSubstr("x.bin: unknown kind of file '.bin'"));
   }
   try {
-    RunFormatOf(channels, {"chanels", {}, "", "", {}});
+    RunFormatOf(channels, {"chanels", {}, "", "", {}, {}});
     FAIL();
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("did you mean 'channels'"));
