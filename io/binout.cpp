@@ -268,7 +268,8 @@ BinoutContents ReadBinoutContents(const fs::path& path) {
         if (c.date.empty() && vars.count("date")) c.date = Trimmed(f.Text(dir, "date"));
       } else if (vars.count("time")) {
         const double t = StateTime(f, dir);
-        if (state_names[top].insert(dir).second) {
+        // Per state name: /rwforc/forces/d000001 and /rwforc/wall/d000001 are one state.
+        if (state_names[top].insert(dir.substr(dir.rfind('/'))).second) {
           if (b.states == 0 || t < b.first) b.first = t;
           if (b.states == 0 || t > b.last) b.last = t;
           ++b.states;

@@ -29,6 +29,7 @@
 #include "tools/crashreel/import_command.hpp"
 #include "tools/crashreel/injury_commands.hpp"
 #include "tools/crashreel/iso_mme_command.hpp"
+#include "tools/crashreel/lsdyna_info.hpp"
 #include "tools/crashreel/marker_info.hpp"
 #include "tools/crashreel/opensim_info.hpp"
 #include "tools/crashreel/plot_command.hpp"
@@ -59,6 +60,8 @@ constexpr const char* kUsage =
     "  info M.mot|M.sto [--model X.osim]    what an OpenSim table holds\n"
     "  info TEST.mme [--object N --seat P]  an ISO-MME test (.mme, its folder or a .zip): header\n"
     "                                       and channels (code decoded, filter, unit, rate)\n"
+    "  info binout|nodout|rbdout            LS-DYNA output: nodes, rigid bodies, states, time\n"
+    "         [--units L-T-M]               range, other branches (units as stated: mm-ms-kg)\n"
     "  info FILE.c3d | FILE.trc             markers (labels, rate, frames, units, gaps), analog\n"
     "                                       channels, C3D processor type and parameters\n"
     "  simulate CONFIG.yaml -o RUN_DIR      planar occupant run (assets/runs/*.yaml): poses.csv,\n"
@@ -638,6 +641,9 @@ int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
       return Render(Parse(command, args, flags), out, err);
     }
     // Marker files (C3D, TRC) are summarised by their own command; scenes below.
+    // LS-DYNA output (binout, nodout, rbdout) likewise.
+    if (command == "info" && args.size() > 1 && IsLsDynaFile(args[1]))
+      return LsDynaInfoCommand(Parse(command, args, {{"--units", true}}), out, err);
     if (command == "info" && args.size() > 1 && IsMarkerFile(args[1]))
       return MarkerInfoCommand(Parse(command, args, {}), out, err);
     if (command == "info") {
