@@ -89,7 +89,9 @@ Part ReadNodes(const LsdaFile& f) {
     if (auto it = legend.find(id); it != legend.end()) n.legend = it->second;
     p.nodes.push_back(std::move(n));
   }
-  for (const std::string& dir : States(f, "nodout")) {
+  const std::vector<std::string> states = States(f, "nodout");
+  for (LsDynaNode& n : p.nodes) n.position.reserve(states.size());
+  for (const std::string& dir : states) {
     p.times.push_back(StateTime(f, dir));
     const auto x = Values(f, dir, "x_coordinate", ids.size());
     const auto y = Values(f, dir, "y_coordinate", ids.size());

@@ -1,9 +1,10 @@
 #include "io/lsda.hpp"
 
+#include <algorithm>
+#include <bit>
 #include <cstring>
 #include <fstream>
 #include <set>
-#include <sstream>
 
 #include "io/text.hpp"
 #include "sim/kinematics/error.hpp"
@@ -67,9 +68,13 @@ std::size_t LsdaTypeSize(int type) {
 LsdaFile LsdaFile::Open(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path.string(), 0, "cannot open: no such file or not readable");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return FromBytes(std::move(s).str(), path.string());
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0);
+  std::string bytes(static_cast<std::size_t>(std::max<std::streamoff>(size, 0)), '\0');
+  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())))
+    throw Error(path.string(), 0, "cannot read the file");
+  return FromBytes(std::move(bytes), path.string());
 }
 
 LsdaFile LsdaFile::FromBytes(std::string bytes, const std::string& name) {
@@ -224,15 +229,45 @@ std::string_view LsdaFile::Data(const std::string& dir, const std::string& varia
   return std::string_view(*bytes_).substr(values, bytes);
 }
 
+namespace {
+
+// The i-th value of `width` bytes at `p` as an unsigned integer (the bounds are checked by
+// the caller, once for the whole array).
+inline std::uint64_t Raw(const char* p, std::size_t width, bool swap) {
+  switch (width) {
+    case 1:
+      return static_cast<unsigned char>(*p);
+    case 2: {
+      std::uint16_t v;
+      std::memcpy(&v, p, 2);
+      return swap ? __builtin_bswap16(v) : v;
+    }
+    case 4: {
+      std::uint32_t v;
+      std::memcpy(&v, p, 4);
+      return swap ? __builtin_bswap32(v) : v;
+    }
+    default: {
+      std::uint64_t v;
+      std::memcpy(&v, p, 8);
+      return swap ? __builtin_bswap64(v) : v;
+    }
+  }
+}
+
+constexpr bool kHostLittle = std::endian::native == std::endian::little;
+
+}  // namespace
+
 std::vector<double> LsdaFile::Numbers(const std::string& dir, const std::string& variable) const {
   const LsdaVariable* v = Find(dir, variable);
   if (!v) throw Error(name_, 0, "no variable " + dir + "/" + variable);
   const std::string_view d = Data(dir, variable, *v);
   const std::size_t width = LsdaTypeSize(static_cast<int>(v->type));
-  const std::size_t start = static_cast<std::size_t>(d.data() - bytes_->data());
+  const bool swap = little_ != kHostLittle;
   std::vector<double> out(v->count);
   for (std::size_t i = 0; i < out.size(); ++i) {
-    const std::uint64_t raw = Uint(start + i * width, width);
+    const std::uint64_t raw = Raw(d.data() + i * width, width, swap);
     switch (v->type) {
       case LsdaType::kR4: {
         const auto bits = static_cast<std::uint32_t>(raw);
@@ -270,11 +305,11 @@ std::vector<std::int64_t> LsdaFile::Integers(const std::string& dir,
     Fail(v->offset, dir + "/" + variable + " holds reals where whole numbers belong");
   const std::string_view d = Data(dir, variable, *v);
   const std::size_t width = LsdaTypeSize(static_cast<int>(v->type));
-  const std::size_t start = static_cast<std::size_t>(d.data() - bytes_->data());
+  const bool swap = little_ != kHostLittle;
   std::vector<std::int64_t> out(v->count);
   const bool is_signed = static_cast<int>(v->type) <= 4;
   for (std::size_t i = 0; i < out.size(); ++i) {
-    const std::uint64_t raw = Uint(start + i * width, width);
+    const std::uint64_t raw = Raw(d.data() + i * width, width, swap);
     const int shift = 64 - static_cast<int>(8 * width);
     out[i] = is_signed ? static_cast<std::int64_t>(raw << shift) >> shift
                        : static_cast<std::int64_t>(raw);

@@ -90,7 +90,7 @@ void ThrowLsDynaUnitsMissing(const std::string& file) {
               "mm-ms-kg beside the file in a scene, or --units mm-ms-kg)");
 }
 
-Run LsDynaRun(const LsDynaHistory& h, const LsDynaUnits& units, const std::string& source) {
+Run LsDynaRun(LsDynaHistory h, const LsDynaUnits& units, const std::string& source) {
   Run run;
   run.source = source;
   run.title = Trim(h.title).empty() ? source : std::string(Trim(h.title));
@@ -103,12 +103,22 @@ Run LsDynaRun(const LsDynaHistory& h, const LsDynaUnits& units, const std::strin
     std::vector<double> t;
     for (std::size_t k : kept) t.push_back(h.node_times[k] * units.seconds);
     const auto base = TimeBase::Of(t);
-    for (const LsDynaNode& n : h.nodes) {
+    const bool all = kept.size() == h.node_times.size();
+    for (LsDynaNode& n : h.nodes) {
       PointTrack p;
       p.name = UniqueName(n.legend.empty() ? std::to_string(n.id) : n.legend, n.id, &used);
       p.source = source + ": node " + std::to_string(n.id);
       p.time = base;
-      for (std::size_t k : kept) p.positions.push_back(n.position.at(k) * units.metres);
+      if (n.position.size() != h.node_times.size())
+        throw Error(source, 0,
+                    "node " + std::to_string(n.id) + " has " + std::to_string(n.position.size()) +
+                        " positions for " + std::to_string(h.node_times.size()) + " states");
+      if (all) {
+        p.positions = std::move(n.position);  // scaled in place: a binout's nodes are large
+        for (Eigen::Vector3d& x : p.positions) x *= units.metres;
+      } else {
+        for (std::size_t k : kept) p.positions.push_back(n.position[k] * units.metres);
+      }
       run.points.push_back(std::move(p));
     }
   }
@@ -116,8 +126,12 @@ Run LsDynaRun(const LsDynaHistory& h, const LsDynaUnits& units, const std::strin
     const std::vector<std::size_t> kept = Kept(h.body_times, source, "rigid body", &run.warnings);
     for (const LsDynaRigidBody& b : h.bodies) {
       SegmentTrack track;
+      if (b.position.size() != h.body_times.size() || b.rows.size() != h.body_times.size())
+        throw Error(source, 0,
+                    "rigid body " + std::to_string(b.id) +
+                        " has fewer positions or direction cosines than states");
       for (std::size_t k : kept) {
-        const Eigen::Matrix3d r = b.rows.at(k).transpose();
+        const Eigen::Matrix3d r = b.rows[k].transpose();
         if (!r.allFinite() || std::abs(r.determinant() - 1) > 0.02 ||
             !(r.transpose() * r).isApprox(Eigen::Matrix3d::Identity(), 0.02))
           throw Error(source, 0,
@@ -125,7 +139,7 @@ Run LsDynaRun(const LsDynaHistory& h, const LsDynaUnits& units, const std::strin
                           ": its direction cosines are not a rotation (rows not orthonormal "
                           "within 2 %)");
         Pose pose;
-        pose.p = b.position.at(k) * units.metres;
+        pose.p = b.position[k] * units.metres;
         pose.q = Eigen::Quaterniond(r).normalized();
         track.times.push_back(h.body_times[k] * units.seconds);
         track.poses.push_back(pose);

@@ -72,7 +72,8 @@ struct LsDynaHistory {
 /// The Run of a history in the stated units (SI inside). `source` names the file(s) in the
 /// run and in its tracks. Throws crashreel::Error(source, 0, ...) when it holds neither
 /// nodes nor rigid bodies.
-Run LsDynaRun(const LsDynaHistory& history, const LsDynaUnits& units, const std::string& source);
+/// The history is taken by value: move it in (its node positions become the points').
+Run LsDynaRun(LsDynaHistory history, const LsDynaUnits& units, const std::string& source);
 
 /// The message for a missing `units`, naming the file.
 [[noreturn]] void ThrowLsDynaUnitsMissing(const std::string& file);

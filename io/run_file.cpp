@@ -163,9 +163,9 @@ Run ReadRunFile(const fs::path& path, const RunFileOptions& options) {
     if (!options.units) ThrowLsDynaUnitsMissing(path.string());
     if (format == "binout") return LsDynaRun(ReadBinout(path), *options.units, path.string());
     const std::string text = ReadTextFile(path.string());
-    const LsDynaHistory h =
+    LsDynaHistory h =
         format == "nodout" ? ParseNodout(text, path.string()) : ParseRbdout(text, path.string());
-    return LsDynaRun(h, *options.units, path.string());
+    return LsDynaRun(std::move(h), *options.units, path.string());
   }
   if (format == "opensim") {
     const StorageTable table = ReadStorage(path);

@@ -204,7 +204,16 @@ LoadedScene LoadSceneFiles(SceneSpec spec_in) {
       }
       chosen.push_back(static_cast<std::size_t>(it - scene.run.points.begin()));
     }
-    for (std::size_t i : chosen) model.points.push_back(scene.run.points[i]);
+    // Traces look marker names up in the run's points below; without traces, all of them
+    // chosen, the drawn points take the run's (an LS-DYNA binout's nodes are hundreds of MB).
+    const bool take = spec.traces.empty() && chosen.size() == scene.run.points.size() &&
+                      spec.points->names.empty();
+    if (take) {
+      model.points = std::move(scene.run.points);
+      scene.run.points.clear();
+    } else {
+      for (std::size_t i : chosen) model.points.push_back(scene.run.points[i]);
+    }
     model.points_frame =
         spec.points->frame == RefFrame::kGround ? render::Frame::kGround : render::Frame::kSled;
   }

@@ -34,7 +34,10 @@ struct GeometryInfo {
 
 struct LoadedScene {
   SceneSpec spec;
-  crashreel::Run run;  ///< what the scene's poses file holds (channels and events too)
+  /// What the scene's poses file holds (channels and events too). When the scene draws all
+  /// of its points and traces none, the points have moved to model.points (run.points is
+  /// empty): a binout's nodes are not held twice.
+  crashreel::Run run;
   render::Model model;
   std::vector<Mesh> meshes;
   std::vector<GeometryInfo> geometry;

@@ -162,18 +162,40 @@ std::vector<Eigen::Vector3d> FramingPoints(const Model& model, const std::vector
 
   std::vector<Eigen::Vector3d> points;
   std::map<std::size_t, std::vector<Eigen::Vector3d>> support;
+  auto moves = [&](const Body& body) {
+    return body.anchor == Anchor::kSegment || body.anchor == Anchor::kPoint ||
+           (model.sled && (body.anchor == Anchor::kSled) == (frame == Frame::kGround));
+  };
+  // Thousands of moving bodies (an LS-DYNA binout's nodes drawn as points) would make this
+  // bodies x 98 x instants points: above kBudget the moving bodies are placed at fewer
+  // instants, evenly spread with the first and the last kept (scenes of a few dozen bodies
+  // stay far below it and keep every instant).
+  constexpr std::size_t kBudget = 2'000'000;
+  std::size_t moving = 0;
+  for (const Body& body : model.bodies) moving += !body.decoration && moves(body);
+  std::vector<std::size_t> used(times.size());
+  for (std::size_t i = 0; i < used.size(); ++i) used[i] = i;
+  if (moving > 0 && moving * 98 * times.size() > kBudget) {
+    const std::size_t n = std::max<std::size_t>(2, kBudget / (moving * 98));
+    if (n < times.size()) {
+      used.clear();
+      for (std::size_t i = 0; i < n; ++i)
+        used.push_back(static_cast<std::size_t>(
+            std::lround(static_cast<double>(i) * static_cast<double>(times.size() - 1) /
+                        static_cast<double>(n - 1))));
+    }
+  }
   for (const Body& body : model.bodies) {
     if (body.decoration) continue;
     auto [it, inserted] = support.try_emplace(body.mesh);
     if (inserted) it->second = SupportPoints(meshes.at(body.mesh));
     const std::vector<Eigen::Vector3d>& hull = it->second;
     if (hull.empty()) continue;
-    const bool moves = body.anchor == Anchor::kSegment || body.anchor == Anchor::kPoint ||
-                       (model.sled && (body.anchor == Anchor::kSled) == (frame == Frame::kGround));
-    const std::size_t n = moves ? times.size() : 1;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!model.Shown(body, times[i])) continue;
-      const Pose x = model.BodyPose(body, times[i], frame);
+    const std::size_t n = moves(body) ? used.size() : 1;
+    for (std::size_t j = 0; j < n; ++j) {
+      const double t = times[moves(body) ? used[j] : j];
+      if (!model.Shown(body, t)) continue;
+      const Pose x = model.BodyPose(body, t, frame);
       for (const Eigen::Vector3d& r : hull) points.push_back(x * r);
     }
   }

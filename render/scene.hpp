@@ -107,7 +107,9 @@ std::vector<Polyline> TracePolylines(const Model& model, const Trace& trace, dou
 /// Points that bound every (non-decoration) body over `range`: each mesh's outermost vertices
 /// in 98 directions, placed at up to `samples` instants (evenly spread, plus the tracks' own
 /// samples, thinned to `samples`) in the given frame. Framing fits these, so a rotated long
-/// segment does not inflate the view as its bounding box would.
+/// segment does not inflate the view as its bounding box would. When the moving bodies times
+/// 98 times the instants pass 2 million points (thousands of points drawn), the moving bodies
+/// are placed at fewer instants (2 million / (98 x bodies), at least the first and the last).
 std::vector<Eigen::Vector3d> FramingPoints(const Model& model, const std::vector<Mesh>& meshes,
                                            TimeRange range, Frame frame, int samples = 200);
 

@@ -38,3 +38,8 @@ target_link_libraries(crashreel-import-bench PRIVATE crashreel_io crashreel_warn
 # Loading a 10-minute 200-marker C3D against reading its bytes: `build/crashreel-c3d-bench`.
 add_executable(crashreel-c3d-bench bench/c3d_bench.cpp)
 target_link_libraries(crashreel-c3d-bench PRIVATE crashreel_io crashreel_warnings)
+
+# Reading a 100 MB binout and rendering its first still: `build/crashreel-lsdyna-bench`
+# (also writes the LS-DYNA fuzz seeds and the README's example binout).
+add_executable(crashreel-lsdyna-bench bench/lsdyna_bench.cpp)
+target_link_libraries(crashreel-lsdyna-bench PRIVATE crashreel_io crashreel_warnings)

@@ -3,11 +3,14 @@
 #include <fstream>
 #include <system_error>
 
+#include "io/binout.hpp"
 #include "io/c3d.hpp"
 #include "io/channels_csv.hpp"
 #include "io/csv_map.hpp"
 #include "io/internal/dxf_scan.hpp"
 #include "io/iso_mme.hpp"
+#include "io/lsda.hpp"
+#include "io/lsdyna_ascii.hpp"
 #include "io/opensim_model.hpp"
 #include "io/opensim_storage.hpp"
 #include "io/padding_csv.hpp"
@@ -94,6 +97,29 @@ void VtpInput(std::string_view data, Dir) {
   (void)VtpGeometry(vtp, "fuzz.vtp", 1.0);
 }
 
+// LS-DYNA: the history read, then its Run (which checks times and rotations).
+void NodoutInput(std::string_view data, Dir) {
+  (void)LsDynaRun(ParseNodout(data, "nodout"), LsDynaUnits{}, "nodout");
+}
+void RbdoutInput(std::string_view data, Dir) {
+  (void)LsDynaRun(ParseRbdout(data, "rbdout"), LsDynaUnits{}, "rbdout");
+}
+// A binout: every variable of the LSDA file read, then the file through the binout reader
+// (nodout, rbdout) and its summary.
+void BinoutInput(std::string_view data, Dir dir) {
+  const LsdaFile f = LsdaFile::FromBytes(std::string(data), "binout");
+  for (const auto& [d, vars] : f.directories())
+    for (const auto& [name, v] : vars)
+      if (v.type == LsdaType::kI1 || v.type == LsdaType::kU1)
+        (void)f.Text(d, name);
+      else
+        (void)f.Numbers(d, name);
+  const fs::path path = dir / "binout";
+  std::ofstream(path, std::ios::binary | std::ios::trunc).write(data.data(), data.size());
+  (void)ReadBinoutContents(path);
+  (void)LsDynaRun(ReadBinout(path), LsDynaUnits{}, "binout");
+}
+
 // One row per reader of untrusted text: name, seeds, the call. A new importer adds its row.
 constexpr Target kTargets[] = {
     {"pose_csv", "assets/postures assets/runs/provisional/sled.csv tests/fuzz/seeds/pose_csv",
@@ -124,6 +150,9 @@ constexpr Target kTargets[] = {
     {"opensim_storage", "assets/opensim/forward_throw.mot tests/fuzz/seeds/opensim_storage",
      StorageInput},
     {"vtp", "assets/opensim/Geometry tests/fuzz/seeds/vtp", VtpInput},
+    {"nodout", "tests/fuzz/seeds/nodout", NodoutInput},
+    {"rbdout", "tests/fuzz/seeds/rbdout", RbdoutInput},
+    {"binout", "tests/fuzz/seeds/binout", BinoutInput},
 };
 
 void Link(const fs::path& target, const fs::path& link) {

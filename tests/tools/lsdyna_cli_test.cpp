@@ -113,12 +113,13 @@ TEST(LsDynaCli, SceneReadsTheBinoutInItsStatedUnits) {
       "poses: { file: binout0000, units: { length: mm, time: ms, mass: kg } }\n"
       "units: mm\npoints: { size: 8 }\ncamera: { preset: iso }\noutput: { size: [160, 120] }\n");
   const pipeline::LoadedScene loaded = pipeline::LoadSceneFiles(scene);
-  ASSERT_EQ(loaded.run.points.size(), 4u);
-  EXPECT_EQ(loaded.run.points[0].name, "corner");
-  EXPECT_EQ(loaded.run.points[1].name, "12");
-  EXPECT_DOUBLE_EQ(loaded.run.points[0].time->times.back(), 0.01);
-  EXPECT_NEAR(loaded.run.points[3].positions.back().z(), -0.1, 1e-9);
-  EXPECT_NEAR(loaded.run.points[3].positions.back().x(), 0.1, 1e-9);
+  ASSERT_EQ(loaded.model.points.size(), 4u);
+  EXPECT_EQ(loaded.model.points[0].name, "corner");
+  EXPECT_EQ(loaded.model.points[1].name, "12");
+  EXPECT_DOUBLE_EQ(loaded.model.points[0].time->times.back(), 0.01);
+  EXPECT_NEAR(loaded.model.points[3].positions.back().z(), -0.1, 1e-9);
+  EXPECT_NEAR(loaded.model.points[3].positions.back().x(), 0.1, 1e-9);
+  EXPECT_TRUE(loaded.run.points.empty()) << "moved to the model, not copied";
   ASSERT_EQ(loaded.run.poses.order, (std::vector<std::string>{"PLATE"}));
 
   // The nodes are drawn where they are: the still at 10 ms differs from the one at 0.
