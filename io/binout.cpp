@@ -8,6 +8,7 @@
 
 #include "io/lsda.hpp"
 #include "io/text.hpp"
+#include "sim/kinematics/bulk_memory.hpp"
 #include "sim/kinematics/error.hpp"
 
 namespace crashreel {
@@ -90,7 +91,14 @@ Part ReadNodes(const LsdaFile& f) {
     p.nodes.push_back(std::move(n));
   }
   const std::vector<std::string> states = States(f, "nodout");
-  for (LsDynaNode& n : p.nodes) n.position.reserve(states.size());
+  // All the positions in one mapping (sim/kinematics/bulk_memory.hpp: a 100 MB binout's nodes
+  // are 200 MB of Vector3d, whose page faults cost more than their decoding).
+  const auto arena = std::make_shared<BulkArena>(
+      ids.size() * (states.size() * sizeof(Eigen::Vector3d) + alignof(Eigen::Vector3d)));
+  for (LsDynaNode& n : p.nodes) {
+    n.position = PointPositions(BulkAllocator<Eigen::Vector3d>(arena));
+    n.position.reserve(states.size());
+  }
   for (const std::string& dir : states) {
     p.times.push_back(StateTime(f, dir));
     const auto x = Values(f, dir, "x_coordinate", ids.size());

@@ -1,5 +1,10 @@
 #include "io/lsda.hpp"
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <bit>
 #include <cstring>
@@ -65,23 +70,62 @@ std::size_t LsdaTypeSize(int type) {
   }
 }
 
+namespace {
+
+// A read-only mapping of a whole file, unmapped with its last user.
+struct Mapping {
+  void* data = nullptr;
+  std::size_t size = 0;
+  ~Mapping() {
+    if (data) ::munmap(data, size);
+  }
+};
+
+}  // namespace
+
 LsdaFile LsdaFile::Open(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path.string(), 0, "cannot open: no such file or not readable");
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  in.seekg(0);
-  std::string bytes(static_cast<std::size_t>(std::max<std::streamoff>(size, 0)), '\0');
-  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())))
-    throw Error(path.string(), 0, "cannot read the file");
-  return FromBytes(std::move(bytes), path.string());
+  // Mapped, not read into a string: a 100 MB binout's pages come from the page cache
+  // (MAP_POPULATE) instead of being faulted in one by one into a fresh buffer.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw Error(path.string(), 0, "cannot open: no such file or not readable");
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw Error(path.string(), 0, "cannot open: not a regular file");
+  }
+  const auto size = static_cast<std::size_t>(st.st_size);
+  if (size < 4096) {  // small files: read them (and an empty file cannot be mapped)
+    ::close(fd);
+    std::ifstream in(path, std::ios::binary);
+    std::string bytes(size, '\0');
+    if (!in.read(bytes.data(), static_cast<std::streamsize>(size)))
+      throw Error(path.string(), 0, "cannot read the file");
+    return FromBytes(std::move(bytes), path.string());
+  }
+  auto mapping = std::make_shared<Mapping>();
+  mapping->data = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+  ::close(fd);
+  if (mapping->data == MAP_FAILED) {
+    mapping->data = nullptr;
+    throw Error(path.string(), 0, "cannot read the file (mmap failed)");
+  }
+  mapping->size = size;
+  const std::string_view view(static_cast<const char*>(mapping->data), size);
+  return FromView(std::move(mapping), view, path.string());
 }
 
 LsdaFile LsdaFile::FromBytes(std::string bytes, const std::string& name) {
+  auto owner = std::make_shared<const std::string>(std::move(bytes));
+  const std::string_view view(*owner);
+  return FromView(std::move(owner), view, name);
+}
+
+LsdaFile LsdaFile::FromView(std::shared_ptr<const void> owner, std::string_view b,
+                            const std::string& name) {
   LsdaFile f;
   f.name_ = name;
-  f.bytes_ = std::make_shared<const std::string>(std::move(bytes));
-  const std::string& b = *f.bytes_;
+  f.owner_ = std::move(owner);
+  f.bytes_ = b;
   if (b.size() < 8)
     f.Fail(0, "too short for an LSDA header (" + std::to_string(b.size()) + " bytes; 8 expected)");
   const auto u = [&](std::size_t i) { return static_cast<unsigned char>(b[i]); };
@@ -107,7 +151,7 @@ void LsdaFile::Fail(std::uint64_t at, const std::string& message) const {
 }
 
 std::uint64_t LsdaFile::Uint(std::size_t at, std::size_t size) const {
-  const std::string& b = *bytes_;
+  const std::string_view b = bytes_;
   if (at > b.size() || size > b.size() - at)
     Fail(at, "truncated: a " + std::to_string(size) +
                  "-byte field runs past the end of the file (" + std::to_string(b.size()) +
@@ -121,8 +165,8 @@ std::uint64_t LsdaFile::Uint(std::size_t at, std::size_t size) const {
 }
 
 void LsdaFile::ReadTables() {
-  const std::size_t size = bytes_->size();
-  const std::size_t head = static_cast<unsigned char>((*bytes_)[0]);
+  const std::size_t size = bytes_.size();
+  const std::size_t head = static_cast<unsigned char>(bytes_[0]);
   const std::size_t lc = length_size_ + command_size_;
   const std::uint64_t first_command = Uint(head + length_size_, command_size_);
   if (first_command != kTableOffset)
@@ -155,12 +199,12 @@ void LsdaFile::ReadTables() {
         Fail(p, "record length " + std::to_string(n) + " does not fit in its symbol table");
       const std::uint64_t body = p + lc;
       if (c == kCd) {
-        cwd = Resolve(cwd, std::string_view(*bytes_).substr(body, n - lc));
+        cwd = Resolve(cwd, bytes_.substr(body, n - lc));
       } else if (c == kVariable) {
         const std::uint64_t fixed = lc + type_size_ + offset_size_ + length_size_;
         if (n <= fixed) Fail(p, "symbol table entry too short for a name");
         const std::uint64_t name_length = n - fixed;
-        const std::string var(std::string_view(*bytes_).substr(body, name_length));
+        const std::string var(bytes_.substr(body, name_length));
         LsdaVariable v;
         const std::uint64_t type = Uint(body + name_length, type_size_);
         if (LsdaTypeSize(static_cast<int>(type)) == 0)
@@ -198,7 +242,7 @@ const LsdaVariable* LsdaFile::Find(const std::string& dir, const std::string& va
 
 std::string_view LsdaFile::Data(const std::string& dir, const std::string& variable,
                                 const LsdaVariable& v) const {
-  const std::size_t size = bytes_->size();
+  const std::size_t size = bytes_.size();
   const std::uint64_t at = v.offset;
   const std::uint64_t n = Uint(at, length_size_);
   const std::uint64_t c = Uint(at + length_size_, command_size_);
@@ -216,8 +260,7 @@ std::string_view LsdaFile::Data(const std::string& dir, const std::string& varia
   const std::uint64_t name_length = Uint(body + type_size_, 1);
   const std::uint64_t values = body + type_size_ + 1 + name_length;
   if (values > at + n) Fail(at, where + ": data record shorter than its name");
-  const std::string_view name =
-      std::string_view(*bytes_).substr(body + type_size_ + 1, name_length);
+  const std::string_view name = bytes_.substr(body + type_size_ + 1, name_length);
   if (name != variable)
     Fail(body + type_size_ + 1,
          "data record of '" + Printable(name) + "' where the symbol table puts " + where);
@@ -226,7 +269,7 @@ std::string_view LsdaFile::Data(const std::string& dir, const std::string& varia
   if (v.count > bytes / width || bytes != v.count * width)
     Fail(values, where + ": " + std::to_string(bytes) + " bytes of data for " +
                      std::to_string(v.count) + " values of " + std::to_string(width) + " bytes");
-  return std::string_view(*bytes_).substr(values, bytes);
+  return bytes_.substr(values, bytes);
 }
 
 namespace {

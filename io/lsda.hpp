@@ -60,6 +60,9 @@ class LsdaFile {
   static LsdaFile FromBytes(std::string bytes, const std::string& name);
 
   const std::string& name() const { return name_; }
+  /// Bytes kept alive by `owner` (a file mapping, a string).
+  static LsdaFile FromView(std::shared_ptr<const void> owner, std::string_view bytes,
+                           const std::string& name);
   /// Directories ("/nodout/d000001") to their variables, by name.
   const std::map<std::string, std::map<std::string, LsdaVariable>>& directories() const {
     return dirs_;
@@ -80,7 +83,8 @@ class LsdaFile {
   void ReadTables();
 
   std::string name_;
-  std::shared_ptr<const std::string> bytes_;
+  std::shared_ptr<const void> owner_;  ///< keeps bytes_ alive (a string or a file mapping)
+  std::string_view bytes_;
   std::size_t length_size_ = 8, offset_size_ = 8, command_size_ = 1, type_size_ = 1;
   bool little_ = true;
   std::map<std::string, std::map<std::string, LsdaVariable>> dirs_;

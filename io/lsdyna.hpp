@@ -45,8 +45,8 @@ LsDynaUnits MakeLsDynaUnits(const std::string& length, const std::string& time,
 /// One node's history, in the file's units.
 struct LsDynaNode {
   std::int64_t id = 0;
-  std::string legend;                     ///< title from the legend, empty when none
-  std::vector<Eigen::Vector3d> position;  ///< x/y/z-coordinate, one per time
+  std::string legend;       ///< title from the legend, empty when none
+  PointPositions position;  ///< x/y/z-coordinate, one per time (a binout's from one arena)
 };
 
 /// One rigid body's history, in the file's units.

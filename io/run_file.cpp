@@ -105,12 +105,12 @@ std::string RunFormatOf(const fs::path& path, const RunFileOptions& options) {
   if (ext == ".trc") return "trc";
   if (ext == ".mot" || ext == ".sto") return "opensim";
   if (ext == ".osim") return "osim";
-  // LS-DYNA's output files have no extension: binout by its LSDA header, the ASCII files by
-  // their names (nodout, rbdout, as LS-DYNA writes them, or any name holding their state
-  // headers).
+  // LS-DYNA's output files have no extension: binout by its LSDA header (or its name), the
+  // ASCII files by their names (nodout, rbdout, as LS-DYNA writes them).
   if (LooksLikeBinout(path)) return "binout";
   {
     const std::string name = Lower(path.filename().string());
+    if (name.rfind("binout", 0) == 0) return "binout";  // its header is checked on reading
     if (name.rfind("nodout", 0) == 0) return "nodout";
     if (name.rfind("rbdout", 0) == 0) return "rbdout";
   }

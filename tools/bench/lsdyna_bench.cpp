@@ -26,6 +26,7 @@
 #include "io/lsdyna_ascii.hpp"
 #include "io/run_file.hpp"
 #include "sim/kinematics/units.hpp"
+#include "tools/crashreel/heap.hpp"
 
 namespace {
 
@@ -153,6 +154,7 @@ void WriteScene(const fs::path& dir, bool readme) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  ConfigureHeap();  // as crashreel's main does
   fs::path dir = "/tmp";
   int runs = 5;
   double mb = 100;
