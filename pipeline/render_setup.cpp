@@ -231,7 +231,21 @@ void FrameRenderer::Draw(double t, std::int64_t frame, Image* out) {
   text_->Draw(items, out);
 }
 
-RenderSetup PrepareRender(const LoadedScene& scene) {
+namespace {
+RenderSetup Prepare(const LoadedScene& scene, std::vector<PointTrack>* taken_points);
+}  // namespace
+
+RenderSetup PrepareRender(const LoadedScene& scene) { return Prepare(scene, nullptr); }
+
+RenderSetup PrepareRender(LoadedScene&& scene) {
+  std::vector<PointTrack> points = std::move(scene.model.points);
+  scene.model.points.clear();
+  return Prepare(scene, &points);
+}
+
+namespace {
+
+RenderSetup Prepare(const LoadedScene& scene, std::vector<PointTrack>* taken_points) {
   const SceneSpec& spec = scene.spec;
   RenderSetup setup;
   setup.overlay = spec.overlay;
@@ -240,6 +254,7 @@ RenderSetup PrepareRender(const LoadedScene& scene) {
     throw Error(spec.file.string(), spec.overlay.time_format_line,
                 "overlay.time_format: " + *problem);
   setup.model = scene.model;
+  if (taken_points) setup.model.points = std::move(*taken_points);
   setup.meshes = scene.meshes;
   setup.frame = scene.frame();
   setup.style = scene.style();
@@ -395,5 +410,7 @@ RenderSetup PrepareRender(const LoadedScene& scene) {
   }
   return setup;
 }
+
+}  // namespace
 
 }  // namespace crashreel::pipeline

@@ -68,5 +68,8 @@ Mesh BackdropGrid(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& origin,
 
 /// Throws crashreel::Error naming the scene file and line for a camera the keys cannot make.
 RenderSetup PrepareRender(const LoadedScene& scene);
+/// The same, taking the scene's drawn points (model.points) instead of copying them (a binout's
+/// nodes are hundreds of MB); the rest of `scene` is left as it was.
+RenderSetup PrepareRender(LoadedScene&& scene);
 
 }  // namespace crashreel::pipeline

@@ -279,7 +279,7 @@ LoadedScene LoadWithOverrides(const Arguments& a, const std::string& command, st
 }
 
 int Still(const Arguments& a, std::ostream& out, std::ostream& err) {
-  const LoadedScene scene = LoadWithOverrides(a, "still", err);
+  LoadedScene scene = LoadWithOverrides(a, "still", err);
   const std::string output = RequiredOutput(a, "still");
   const Timeline timeline = scene.timeline();
   const std::int64_t n = timeline.FrameCount();
@@ -329,7 +329,7 @@ int Still(const Arguments& a, std::ostream& out, std::ostream& err) {
     CheckPngName(paths.back());
     RequireOutputFolder(paths.back());
   }
-  const RenderSetup setup = PrepareRender(scene);
+  const RenderSetup setup = PrepareRender(std::move(scene));  // scene is not used below
   FrameRenderer renderer(setup);
   // Every still under its temporary name first; all appear together at the end, so an
   // interrupt leaves none of them.
