@@ -291,7 +291,21 @@ void FrameRenderer::Draw(double t, std::int64_t frame, Image* out) {
   text_->Draw(items, out);
 }
 
-RenderSetup PrepareRender(const LoadedScene& scene) {
+namespace {
+RenderSetup Prepare(const LoadedScene& scene, std::vector<PointTrack>* taken_points);
+}  // namespace
+
+RenderSetup PrepareRender(const LoadedScene& scene) { return Prepare(scene, nullptr); }
+
+RenderSetup PrepareRender(LoadedScene&& scene) {
+  std::vector<PointTrack> points = std::move(scene.model.points);
+  scene.model.points.clear();
+  return Prepare(scene, &points);
+}
+
+namespace {
+
+RenderSetup Prepare(const LoadedScene& scene, std::vector<PointTrack>* taken_points) {
   const SceneSpec& spec = scene.spec;
   RenderSetup setup;
   setup.overlay = spec.overlay;
@@ -300,6 +314,7 @@ RenderSetup PrepareRender(const LoadedScene& scene) {
     throw Error(spec.file.string(), spec.overlay.time_format_line,
                 "overlay.time_format: " + *problem);
   setup.model = scene.model;
+  if (taken_points) setup.model.points = std::move(*taken_points);
   setup.meshes = scene.meshes;
   if (const auto& c = spec.compare) {
     // A run is named by its folder (poses.csv of a run folder) or its file's stem.
@@ -544,5 +559,7 @@ RenderSetup PrepareRender(const LoadedScene& scene) {
   }
   return setup;
 }
+
+}  // namespace
 
 }  // namespace crashreel::pipeline

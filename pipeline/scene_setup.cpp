@@ -93,6 +93,7 @@ LoadedScene LoadSceneFiles(SceneSpec spec_in) {
   options.map = spec.poses.map;
   options.seat = spec.poses.seat;
   options.object = spec.poses.object;
+  options.units = spec.poses.units;
   if (spec.model) options.model = spec.model->file;
   try {
     scene.run = ReadRunFile(default_pose ? spec.model->file : spec.poses.file, options);
@@ -111,6 +112,7 @@ LoadedScene LoadSceneFiles(SceneSpec spec_in) {
     o.map = src.map;
     o.seat = src.seat;
     o.object = src.object;
+    o.units = src.units;
     crashreel::Run markers;
     try {
       markers = ReadRunFile(src.file, o);
@@ -202,7 +204,16 @@ LoadedScene LoadSceneFiles(SceneSpec spec_in) {
       }
       chosen.push_back(static_cast<std::size_t>(it - scene.run.points.begin()));
     }
-    for (std::size_t i : chosen) model.points.push_back(scene.run.points[i]);
+    // Traces look marker names up in the run's points below; without traces, all of them
+    // chosen, the drawn points take the run's (an LS-DYNA binout's nodes are hundreds of MB).
+    const bool take = spec.traces.empty() && chosen.size() == scene.run.points.size() &&
+                      spec.points->names.empty();
+    if (take) {
+      model.points = std::move(scene.run.points);
+      scene.run.points.clear();
+    } else {
+      for (std::size_t i : chosen) model.points.push_back(scene.run.points[i]);
+    }
     model.points_frame =
         spec.points->frame == RefFrame::kGround ? render::Frame::kGround : render::Frame::kSled;
   }
