@@ -201,7 +201,7 @@ std::vector<fs::path> BinoutPieces(const fs::path& path) {
   std::vector<fs::path> pieces;
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
   for (int k = 0; k < 10000; ++k) {
-    char digits[8];
+    char digits[16];  // room for any int, so that the compiler sees no truncation
     std::snprintf(digits, sizeof digits, "%04d", k);
     const fs::path p = dir / (stem + digits);
     if (!fs::is_regular_file(p, ec)) break;
