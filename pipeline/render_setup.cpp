@@ -99,19 +99,7 @@ std::vector<double> Ticks(double lo, double hi, double spacing) {
 crashreel::Run ChannelRun(const LoadedScene& scene, const std::optional<RunSourceSpec>& source,
                           int line) {
   const SceneSpec& spec = scene.spec;
-  auto read = [&](const RunSourceSpec& src) {
-    RunFileOptions o;
-    o.format = src.format;
-    o.map = src.map;
-    o.seat = src.seat;
-    o.object = src.object;
-    try {
-      return ReadRunFile(src.file, o);
-    } catch (const Error& e) {
-      if (e.file().empty()) throw Error(spec.file.string(), src.line, e.what());
-      throw;
-    }
-  };
+  auto read = [&](const RunSourceSpec& src) { return ReadRunSource(src, spec.file); };
   if (source) return read(*source);
   if (!scene.run.channels.empty()) return scene.run;
   const std::filesystem::path beside = spec.poses.file.parent_path() / "channels.csv";
@@ -235,7 +223,11 @@ void FrameRenderer::Draw(double t, std::int64_t frame, Image* out) {
     // Each tile drawn apart, labelled in its corner and copied into its place; what the tiles
     // leave of the view area (a pixel or two) in the background colour.
     if (out->width != w || out->height != h) *out = Image(w, h);
-    fill_area(setup_.view_area);
+    const render::PlotArea& va = setup_.view_area;
+    const render::PlotArea& last = setup_.tiles.back().area;  // the bottom-right tile
+    const double right = last.x + last.width, bottom = last.y + last.height;
+    fill_area({right, va.y, va.x + va.width - right, va.height});
+    fill_area({va.x, bottom, right - va.x, va.y + va.height - bottom});
     for (std::size_t i = 0; i < setup_.tiles.size(); ++i) {
       renderer_->Draw(setup_.AtTile(i, t), &view_);
       if (!setup_.tiles[i].label.empty())
@@ -356,15 +348,21 @@ RenderSetup Prepare(const LoadedScene& scene, std::vector<PointTrack>* taken_poi
   }
 
   // Belts coloured by tension: the channel from the run (or its folder's channels.csv).
-  std::optional<crashreel::Run> belt_channels;
+  // The run's channels, read once for the belts and the panel (a pose file's run folder holds
+  // them in channels.csv beside it).
+  std::optional<crashreel::Run> run_channels;
+  auto channels_of_run = [&](int line) -> const crashreel::Run& {
+    if (!run_channels) run_channels = ChannelRun(scene, std::nullopt, line);
+    return *run_channels;
+  };
   for (std::size_t i = 0; i < spec.belts.size(); ++i) {
     const BeltSpec& b = spec.belts[i];
     if (b.tension.empty()) continue;
-    if (!belt_channels) belt_channels = ChannelRun(scene, std::nullopt, b.line);
-    const Channel* c = belt_channels->FindChannel(b.tension);
+    const crashreel::Run& belt_channels = channels_of_run(b.line);
+    const Channel* c = belt_channels.FindChannel(b.tension);
     if (!c) {
       std::vector<std::string_view> names;
-      for (const Channel& ch : belt_channels->channels) names.push_back(ch.name);
+      for (const Channel& ch : belt_channels.channels) names.push_back(ch.name);
       throw Error(spec.file.string(), b.line,
                   "belts.tension: the run has no channel '" + b.tension + "'" +
                       (names.empty() ? std::string(" (it holds no channels)")
@@ -405,7 +403,8 @@ RenderSetup Prepare(const LoadedScene& scene, std::vector<PointTrack>* taken_poi
                   "panel: a " + std::to_string(spec.output.width) + "x" +
                       std::to_string(spec.output.height) + " frame is too small for the view and " +
                       std::to_string(p.plots.size()) + " plots");
-    const crashreel::Run channels = ChannelRun(scene, p.source, p.line);
+    const crashreel::Run channels =
+        p.source ? ChannelRun(scene, p.source, p.line) : channels_of_run(p.line);
     for (const PanelPlotSpec& ps : p.plots) {
       ChannelPlotSpec c;
       c.channels = ps.channels;
@@ -430,16 +429,10 @@ RenderSetup Prepare(const LoadedScene& scene, std::vector<PointTrack>* taken_poi
   // A follow camera frames the start (unless told otherwise) and moves with its point.
   const CameraFit fit =
       spec.camera.follow && !spec.camera.fit_given ? CameraFit::kInitial : spec.camera.fit;
+  std::optional<Eigen::Vector3d> follow_start;  // the followed point at the run's start
   if (const auto& f = spec.camera.follow) {
-    if (!setup.model.poses.Find(f->segment)) {
-      std::vector<std::string_view> names(setup.model.poses.order.begin(),
-                                          setup.model.poses.order.end());
-      throw Error(spec.camera.file.empty() ? spec.file.string() : spec.camera.file.string(),
-                  f->line,
-                  "camera.follow: the run has no segment '" + f->segment + "'" +
-                      (names.empty() ? std::string(" (it holds no segment poses)")
-                                     : "; " + OneOfMessage("camera.follow", f->segment, names)));
-    }
+    RequireSegment(setup.model.poses, f->segment, "camera.follow",
+                   spec.camera.file.empty() ? spec.file : spec.camera.file, f->line);
     // The point's path in the frame the camera rides, at the track's samples within the run.
     render::Body point;
     point.anchor = render::Anchor::kSegment;
@@ -452,6 +445,7 @@ RenderSetup Prepare(const LoadedScene& scene, std::vector<PointTrack>* taken_poi
     if (times.empty() || times.front() > scene.range.start)
       times.insert(times.begin(), scene.range.start);
     for (double t : times) path.push_back(setup.model.BodyPose(point, t, setup.frame).p);
+    follow_start = path.front();
     setup.follow = render::FollowPath(times, path, f->smoothing);
   }
   std::vector<Eigen::Vector3d> framing;
@@ -469,12 +463,8 @@ RenderSetup Prepare(const LoadedScene& scene, std::vector<PointTrack>* taken_poi
   }
   // A follow camera centres its point: the framing points with their reflections through it
   // (at the start) fit a view centred there that still holds what they held.
-  if (const auto& f = spec.camera.follow) {
-    render::Body point;
-    point.anchor = render::Anchor::kSegment;
-    point.segment = f->segment;
-    point.offset.p = f->point;
-    const Eigen::Vector3d centre = setup.model.BodyPose(point, scene.range.start, setup.frame).p;
+  if (follow_start) {
+    const Eigen::Vector3d centre = *follow_start;
     const std::size_t n = framing.size();
     for (std::size_t i = 0; i < n; ++i) framing.push_back(2 * centre - framing[i]);
     framing.push_back(centre);

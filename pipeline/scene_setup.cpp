@@ -75,6 +75,33 @@ double LoadedScene::SampleInterval() const {
   return steps[steps.size() / 2];
 }
 
+void RequireSegment(const PoseTrack& poses, const std::string& segment, const std::string& key,
+                    const std::filesystem::path& file, int line) {
+  if (poses.Find(segment)) return;
+  const std::vector<std::string_view> names(poses.order.begin(), poses.order.end());
+  throw Error(file.string(), line,
+              key + ": the run has no segment '" + segment + "'" +
+                  (names.empty() ? std::string(" (it holds no segment poses)")
+                                 : "; " + OneOfMessage(key, segment, names)));
+}
+
+crashreel::Run ReadRunSource(const RunSourceSpec& source, const std::filesystem::path& scene_file,
+                             const std::optional<std::filesystem::path>& model) {
+  RunFileOptions o;
+  o.format = source.format;
+  o.map = source.map;
+  o.seat = source.seat;
+  o.object = source.object;
+  o.units = source.units;
+  o.model = model;
+  try {
+    return ReadRunFile(source.file, o);
+  } catch (const Error& e) {
+    if (e.file().empty()) throw Error(scene_file.string(), source.line, e.what());
+    throw;
+  }
+}
+
 LoadedScene LoadSceneFiles(const std::filesystem::path& scene_path) {
   return LoadSceneFiles(LoadScene(scene_path));
 }
@@ -88,38 +115,18 @@ LoadedScene LoadSceneFiles(SceneSpec spec_in) {
   const bool default_pose = spec.model && spec.poses.file.empty();
   const std::string poses_file =
       default_pose ? spec.model->file.string() : spec.poses.file.string();
-  RunFileOptions options;
-  options.format = default_pose ? "osim" : spec.poses.format;
-  options.map = spec.poses.map;
-  options.seat = spec.poses.seat;
-  options.object = spec.poses.object;
-  options.units = spec.poses.units;
-  if (spec.model) options.model = spec.model->file;
-  try {
-    scene.run = ReadRunFile(default_pose ? spec.model->file : spec.poses.file, options);
-  } catch (const Error& e) {
-    // A format the scene names wrongly is the scene's error, at its line.
-    if (e.file().empty()) throw Error(spec.file.string(), spec.poses.line, e.what());
-    throw;
+  RunSourceSpec poses = spec.poses;
+  if (default_pose) {
+    poses.file = spec.model->file;
+    poses.format = "osim";
   }
+  scene.run =
+      ReadRunSource(poses, spec.file, spec.model ? std::optional(spec.model->file) : std::nullopt);
   for (const std::string& w : spec.warnings) scene.warnings.push_back(w);
   for (const std::string& w : scene.run.warnings) scene.warnings.push_back(w);
   if (spec.points && spec.points->source) {
     // The points come from a second run file (a test's markers beside a simulation's poses).
-    const RunSourceSpec& src = *spec.points->source;
-    RunFileOptions o;
-    o.format = src.format;
-    o.map = src.map;
-    o.seat = src.seat;
-    o.object = src.object;
-    o.units = src.units;
-    crashreel::Run markers;
-    try {
-      markers = ReadRunFile(src.file, o);
-    } catch (const Error& e) {
-      if (e.file().empty()) throw Error(spec.file.string(), src.line, e.what());
-      throw;
-    }
+    crashreel::Run markers = ReadRunSource(*spec.points->source, spec.file);
     for (const std::string& w : markers.warnings) scene.warnings.push_back(w);
     scene.run.points = std::move(markers.points);
   }
@@ -296,18 +303,7 @@ LoadedScene LoadSceneFiles(SceneSpec spec_in) {
   // geometry.
   if (spec.compare) {
     const CompareSpec& c = *spec.compare;
-    RunFileOptions o;
-    o.format = c.run.format;
-    o.map = c.run.map;
-    o.seat = c.run.seat;
-    o.object = c.run.object;
-    crashreel::Run other;
-    try {
-      other = ReadRunFile(c.run.file, o);
-    } catch (const Error& e) {
-      if (e.file().empty()) throw Error(spec.file.string(), c.run.line, e.what());
-      throw;
-    }
+    const crashreel::Run other = ReadRunSource(c.run, spec.file);
     for (const std::string& w : other.warnings) scene.warnings.push_back(w);
     model.compared.push_back(other.poses);
     const std::size_t n = model.bodies.size();
@@ -351,13 +347,7 @@ LoadedScene LoadSceneFiles(SceneSpec spec_in) {
     trace.color = t.color;
     trace.width = static_cast<float>(t.width);
     if (!t.segment.empty()) {
-      if (!model.poses.Find(t.segment)) {
-        std::vector<std::string_view> names(model.poses.order.begin(), model.poses.order.end());
-        throw Error(spec.file.string(), t.line,
-                    "traces.segment: the run has no segment '" + t.segment + "'" +
-                        (names.empty() ? std::string(" (it holds no segment poses)")
-                                       : "; " + OneOfMessage("traces.segment", t.segment, names)));
-      }
+      RequireSegment(model.poses, t.segment, "traces.segment", spec.file, t.line);
       trace.anchor = render::Anchor::kSegment;
       trace.segment = t.segment;
       trace.offset = t.point;
@@ -405,14 +395,7 @@ LoadedScene LoadSceneFiles(SceneSpec spec_in) {
           point.anchor = render::Anchor::kGround;
           break;
         case BeltSpec::PathPoint::On::kSegment:
-          if (!model.poses.Find(pp.segment)) {
-            std::vector<std::string_view> names(model.poses.order.begin(), model.poses.order.end());
-            throw Error(
-                spec.file.string(), pp.line,
-                "belts.path.segment: the run has no segment '" + pp.segment + "'" +
-                    (names.empty() ? std::string(" (it holds no segment poses)")
-                                   : "; " + OneOfMessage("belts.path.segment", pp.segment, names)));
-          }
+          RequireSegment(model.poses, pp.segment, "belts.path.segment", spec.file, pp.line);
           point.anchor = render::Anchor::kSegment;
           point.segment = pp.segment;
           break;

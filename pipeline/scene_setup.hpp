@@ -53,6 +53,17 @@ struct LoadedScene {
   double SampleInterval() const;
 };
 
+/// The run a scene's source names (`poses:`, `points.source`, `compare.run`, `panel.source`),
+/// read with its format, map, occupant and units; `model` for an OpenSim model's coordinates. An
+/// error that names no file (a format the scene got wrong) is the scene's, at the source's line.
+crashreel::Run ReadRunSource(const RunSourceSpec& source, const std::filesystem::path& scene_file,
+                             const std::optional<std::filesystem::path>& model = std::nullopt);
+
+/// Throws the scene's error for a `key` (traces.segment, belts.path.segment, camera.follow)
+/// naming a segment the run has no poses of, with the nearest names; returns when it has them.
+void RequireSegment(const PoseTrack& poses, const std::string& segment, const std::string& key,
+                    const std::filesystem::path& file, int line);
+
 /// Loads a scene and everything it refers to. Throws crashreel::Error naming the file and line.
 LoadedScene LoadSceneFiles(const std::filesystem::path& scene_path);
 /// The same for a scene already read (or made, e.g. SceneOfModel for an OpenSim model).

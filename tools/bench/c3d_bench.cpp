@@ -18,43 +18,15 @@
 #include <vector>
 
 #include "io/c3d.hpp"
+#include "tools/bench/timing.hpp"
 #include "tools/crashreel/heap.hpp"
 
 namespace {
 
 using namespace crashreel;
 
-double CpuMs() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  auto ms = [](const timeval& t) {
-    return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_usec) / 1e3;
-  };
-  return ms(u.ru_utime) + ms(u.ru_stime);
-}
-
-struct Timing {
-  double wall_ms, cpu_ms;  // medians
-};
-
-// Wall time and CPU time (user + system) of this process: on a shared machine the CPU time is
-// the steadier figure.
-template <typename F>
-Timing Median(int runs, F&& f) {
-  std::vector<double> wall, cpu;
-  for (int r = 0; r < runs; ++r) {
-    const double c0 = CpuMs();
-    const auto start = std::chrono::steady_clock::now();
-    f();
-    wall.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-            .count());
-    cpu.push_back(CpuMs() - c0);
-  }
-  std::sort(wall.begin(), wall.end());
-  std::sort(cpu.begin(), cpu.end());
-  return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
-}
+using bench::Median;
+using bench::Timing;
 
 // The file's bytes read through one 1 MiB buffer (the cost of the I/O alone, from the page
 // cache: no memory to fault in), summed so that the reads cannot be left out.

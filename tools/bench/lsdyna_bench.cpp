@@ -26,6 +26,7 @@
 #include "io/lsdyna_ascii.hpp"
 #include "io/run_file.hpp"
 #include "sim/kinematics/units.hpp"
+#include "tools/bench/timing.hpp"
 #include "tools/crashreel/heap.hpp"
 
 namespace {
@@ -33,35 +34,8 @@ namespace {
 using namespace crashreel;
 namespace fs = std::filesystem;
 
-double CpuMs() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  auto ms = [](const timeval& t) {
-    return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_usec) / 1e3;
-  };
-  return ms(u.ru_utime) + ms(u.ru_stime);
-}
-
-struct Timing {
-  double wall_ms, cpu_ms;  // medians
-};
-
-template <typename F>
-Timing Median(int runs, F&& f) {
-  std::vector<double> wall, cpu;
-  for (int r = 0; r < runs; ++r) {
-    const double c0 = CpuMs();
-    const auto start = std::chrono::steady_clock::now();
-    f();
-    wall.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-            .count());
-    cpu.push_back(CpuMs() - c0);
-  }
-  std::sort(wall.begin(), wall.end());
-  std::sort(cpu.begin(), cpu.end());
-  return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
-}
+using bench::Median;
+using bench::Timing;
 
 void Write(const fs::path& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary | std::ios::trunc)
