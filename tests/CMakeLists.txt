@@ -14,6 +14,20 @@ function(crashreel_test_suite name)
   endif()
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gmock GTest::gtest GTest::gtest_main
                         crashreel_warnings)
+  # Build time (CI's two cores build the suite twice): the test drivers share one precompiled
+  # header of GoogleTest, Eigen and the standard library, and are compiled at -O1 (what they
+  # test, the libraries, keeps the build type's -O3). In the sanitizer build the drivers get
+  # AddressSanitizer only: UBSan instrumentation of GoogleTest's assertion code doubled their
+  # compile time, and the product code they call is in the libraries, which keep both sanitizers.
+  target_precompile_headers(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/precompiled.hpp)
+  # Through the precompiled header GCC 12 reports -Warray-bounds and -Wstringop-overflow inside
+  # libstdc++'s inlined std::string code (operator+ in three drivers that compile clean without
+  # it); these two stay on for the libraries and tools.
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds -Wno-stringop-overflow>)
+  if(CRASHREEL_SANITIZE AND NOT CRASHREEL_FUZZ)
+    target_compile_options(${name} PRIVATE -fno-sanitize=undefined)
+  endif()
   target_compile_definitions(${name} PRIVATE
     CRASHREEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CRASHREEL_BINARY_DIR="${CMAKE_BINARY_DIR}"
