@@ -1,8 +1,30 @@
 # Sources are globbed so that each reader/writer is one .cpp beside its header.
 file(GLOB crashreel_io_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/internal/*.cpp)
+list(FILTER crashreel_io_sources EXCLUDE REGEX "/video_libav\\.cpp$")
 add_library(crashreel_io ${crashreel_io_sources})
 target_link_libraries(crashreel_io
   PUBLIC crashreel_kinematics crashreel_dynamics
-  PRIVATE crashreel_warnings yaml-cpp assimp::assimp PNG::PNG PkgConfig::LIBAV PkgConfig::MINIZIP
-          Threads::Threads PkgConfig::TINYXML2 ZLIB::ZLIB)
+  PRIVATE crashreel_warnings yaml-cpp assimp::assimp PNG::PNG PkgConfig::MINIZIP
+          Threads::Threads PkgConfig::TINYXML2 ZLIB::ZLIB ${CMAKE_DL_LIBS})
+
+# The movie module (io/internal/video_module.hpp): H.264 and video decoding through libav, in a
+# shared module beside the programs that io/video.cpp opens when a movie is written or read, so
+# that a still, a simulation or `info` does not load libav's ~120 codec libraries at start-up.
+# It carries its own copy of the error type's code (crashreel::Error is caught by name across
+# the boundary, as the C++ ABI does for types without a key function).
+add_library(crashreel_video MODULE video_libav.cpp ${PROJECT_SOURCE_DIR}/sim/kinematics/error.cpp)
+set_target_properties(crashreel_video PROPERTIES PREFIX "" OUTPUT_NAME crashreel-video
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_include_directories(crashreel_video PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(crashreel_video PRIVATE crashreel_warnings Eigen3::Eigen PkgConfig::LIBAV
+                      Threads::Threads)
+target_compile_definitions(crashreel_io PRIVATE
+  CRASHREEL_VIDEO_MODULE_NAME="crashreel-video${CMAKE_SHARED_MODULE_SUFFIX}"
+  CRASHREEL_VIDEO_MODULE_PATH="$<TARGET_FILE:crashreel_video>")
+add_dependencies(crashreel_io crashreel_video)
+# Every symbol resolved when the module is linked, not when a movie is first written (clang's
+# fuzzing build leaves the sanitizer runtime to the program, so it cannot ask for this).
+if(NOT CRASHREEL_FUZZ)
+  target_link_options(crashreel_video PRIVATE -Wl,-z,defs)
+endif()
