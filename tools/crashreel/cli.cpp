@@ -26,6 +26,7 @@
 #include "render/renderer.hpp"
 #include "sim/kinematics/error.hpp"
 #include "tools/crashreel/args.hpp"
+#include "tools/crashreel/heap.hpp"
 #include "tools/crashreel/import_command.hpp"
 #include "tools/crashreel/injury_commands.hpp"
 #include "tools/crashreel/iso_mme_command.hpp"
@@ -288,7 +289,11 @@ LoadedScene LoadWithOverrides(const Arguments& a, const std::string& command, st
   return scene;
 }
 
+// What a still or a movie of the demo scene allocates while it loads and draws (heap.hpp).
+constexpr std::size_t kDrawingHeap = 64u << 20;
+
 int Still(const Arguments& a, std::ostream& out, std::ostream& err) {
+  PrefaultHeap(kDrawingHeap);
   LoadedScene scene = LoadWithOverrides(a, "still", err);
   const std::string output = RequiredOutput(a, "still");
   const Timeline timeline = scene.timeline();
@@ -403,6 +408,7 @@ void RenderMovie(const LoadedScene& scene, const RenderSetup& setup, const Timel
 namespace {
 
 int Render(const Arguments& a, std::ostream& out, std::ostream& err) {
+  PrefaultHeap(kDrawingHeap);
   const LoadedScene scene = LoadWithOverrides(a, "render", err);
   const std::string output = RequiredOutput(a, "render");
   Timeline timeline = scene.timeline();
@@ -594,6 +600,7 @@ int Demo(const Arguments& a, std::ostream& out, std::ostream& err) {
   PrintWarnings(summary.warnings, err);
   out << (dir / "run").string() << ": poses.csv sled.csv channels.csv summary.json scene.yaml\n";
 
+  PrefaultHeap(kDrawingHeap);
   const LoadedScene scene = LoadSceneFiles(stage / "run" / "scene.yaml");
   PrintWarnings(scene.warnings, err);
   const RenderSetup setup = PrepareRender(scene);
