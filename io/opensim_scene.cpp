@@ -51,7 +51,7 @@ SceneSpec SceneOfModel(const std::filesystem::path& model,
   SceneSpec scene;
   scene.file = model;
   scene.camera.file = model;
-  scene.model = ModelSourceSpec{model, {}, 0};
+  scene.model = ModelSourceSpec{model, {}, 0, std::nullopt};
   if (motion) scene.poses.file = *motion;
   UseModelGeometry(*scene.model, &scene);
   return scene;

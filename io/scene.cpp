@@ -8,6 +8,7 @@
 #include <map>
 
 #include "io/internal/yaml_reader.hpp"
+#include "io/lsdyna_deck.hpp"
 #include "io/opensim_scene.hpp"
 #include "io/text.hpp"
 #include "sim/kinematics/error.hpp"
@@ -76,17 +77,26 @@ ModelSourceSpec ParseModelSource(const Reader& r, const YAML::Node& node) {
     return m;
   }
   bool have_file = false;
-  r.ForEach(node, "model", {"file", "geometry"}, [&](const std::string& k, const YAML::Node& v) {
-    if (k == "file") {
-      m.file = r.File(v, "model.file");
-      have_file = true;
-    } else if (v.IsSequence()) {
-      for (const auto& d : v) m.geometry_dirs.push_back(r.File(d, "model.geometry"));
-    } else {
-      m.geometry_dirs.push_back(r.File(v, "model.geometry"));
-    }
-  });
-  if (!have_file) r.Fail(node, "model needs file: (the OpenSim model, .osim)");
+  r.ForEach(node, "model", {"file", "geometry", "units"},
+            [&](const std::string& k, const YAML::Node& v) {
+              if (k == "file") {
+                m.file = r.File(v, "model.file");
+                have_file = true;
+              } else if (k == "units") {
+                m.units = ParseDeckUnits(r, v, "model.units");
+              } else if (v.IsSequence()) {
+                for (const auto& d : v) m.geometry_dirs.push_back(r.File(d, "model.geometry"));
+              } else {
+                m.geometry_dirs.push_back(r.File(v, "model.geometry"));
+              }
+            });
+  if (!have_file)
+    r.Fail(node, "model needs file: (an OpenSim model, .osim, or an LS-DYNA keyword deck, .k)");
+  if (IsKeywordDeckPath(m.file) && !m.units)
+    r.Fail(node, "model: a keyword deck does not record its units; state them: model: { file: " +
+                     m.file.filename().string() + ", units: mm-ms-kg }");
+  if (!IsKeywordDeckPath(m.file) && m.units)
+    r.Fail(node, "model.units goes with an LS-DYNA keyword deck (.k, .key, .dyn)");
   return m;
 }
 
@@ -328,6 +338,23 @@ OccupantSpec LoadOccupant(const std::filesystem::path& path) {
   return occupant;
 }
 
+SceneSpec SceneOfDeck(const std::filesystem::path& deck, const std::filesystem::path& run,
+                      const LsDynaUnits& units) {
+  SceneSpec scene;
+  scene.file = deck;
+  scene.camera.file = deck;
+  scene.camera.preset = "iso";
+  scene.model = ModelSourceSpec{deck, {}, 0, units};
+  scene.poses.file = run;
+  scene.poses.units = units;
+  if (const std::optional<Unit> u = ParseUnit(units.length);
+      u && u->quantity == Quantity::kLength) {
+    scene.units = units.length;
+    scene.metres_per_unit = u->to_si;
+  }
+  return scene;
+}
+
 SceneSpec LoadScene(const std::filesystem::path& path) {
   const Reader r(path);
   SceneSpec scene;
@@ -512,10 +539,17 @@ SceneSpec LoadScene(const std::filesystem::path& path) {
 
   if (!have_poses && !scene.model)
     r.Fail(r.root(), "missing key 'poses' (the run: a pose CSV, a run folder or a test file)");
+  const bool deck = scene.model && IsKeywordDeckPath(scene.model->file);
+  if (!have_poses && deck)
+    r.Fail(r.root(),
+           "missing key 'poses': a keyword deck is moved by its binout (or nodout, rbdout)");
   if (have_occupant && scene.model)
     r.Fail(occupant_node, "give occupant or model (an OpenSim model's bodies), not both");
   if (have_occupant) scene.occupant = LoadOccupant(r.File(occupant_node, "occupant"));
-  if (scene.model) UseModelGeometry(*scene.model, &scene);
+  // An OpenSim model's bodies become the occupant here; a deck's parts are read with the
+  // run (pipeline/scene_setup.cpp), and its units are the run's unless the run states its own.
+  if (scene.model && !deck) UseModelGeometry(*scene.model, &scene);
+  if (deck && !scene.poses.units) scene.poses.units = scene.model->units;
 
   const double unit = scene.metres_per_unit;
   if (const YAML::Node points = r.root()["points"]; points.IsDefined()) {

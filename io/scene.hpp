@@ -151,10 +151,17 @@ struct RunSourceSpec {
 /// scaled as the model says), meshes attached to ground become ground objects, and `poses`
 /// (a .mot/.sto, optional: without it the model stands in its default pose) is put through its
 /// kinematic tree. `geometry` adds folders to OpenSim's geometry search (io/opensim_model.hpp).
+///
+/// An LS-DYNA keyword deck (`model: { file: model.k, units: mm-ms-kg }`, io/lsdyna_deck.hpp):
+/// each part a mesh, rigid ones (*MAT_RIGID) moved by the run's rigid body of their part id
+/// (`rb<id>`, or named by the part's title), the others by their nodes in the run's nodal
+/// output; `poses` (a binout, nodout or rbdout) is required and takes the deck's units when it
+/// states none.
 struct ModelSourceSpec {
   std::filesystem::path file;
   std::vector<std::filesystem::path> geometry_dirs;
   int line = 0;
+  std::optional<LsDynaUnits> units;  ///< a keyword deck's (required for one)
 };
 
 /// The run's points (markers, targets) drawn as small spheres.
@@ -298,6 +305,11 @@ SceneSpec LoadScene(const std::filesystem::path& path);
 /// and every other setting at its default (io/opensim_scene.cpp).
 SceneSpec SceneOfModel(const std::filesystem::path& model,
                        const std::optional<std::filesystem::path>& motion);
+/// The scene `crashreel render MODEL.k --motion BINOUT --units L-T-M` stands for: the deck's
+/// parts moved by the run, both in the stated units, lengths in the deck's length unit, an
+/// iso camera, every other setting at its default.
+SceneSpec SceneOfDeck(const std::filesystem::path& deck, const std::filesystem::path& run,
+                      const LsDynaUnits& units);
 /// A camera script: a YAML file holding what a scene's `camera:` holds (keys, preset, dials,
 /// explicit eye...), lengths in `units` (key `units:` in the file overrides it).
 CameraSpec LoadCameraScript(const std::filesystem::path& path, double metres_per_unit);

@@ -203,6 +203,11 @@ FrameRenderer::FrameRenderer(const RenderSetup& setup)
 FrameRenderer::~FrameRenderer() = default;
 
 void FrameRenderer::Draw(double t, std::int64_t frame, Image* out) {
+  // Deformable parts take this instant's vertices (re-uploaded: their normals change too).
+  for (const render::Deformable& d : setup_.model.deformables) {
+    render::DeformMesh(setup_.model, d, setup_.meshes.at(d.mesh), t, &deformed_);
+    renderer_->UpdateMesh(d.mesh, deformed_);
+  }
   const int w = setup_.output.width, h = setup_.output.height;
   const Eigen::Vector3f& bg = setup_.style.background;
   const std::uint8_t fill[4] = {static_cast<std::uint8_t>(std::lround(bg.x() * 255)),

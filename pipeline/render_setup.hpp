@@ -67,6 +67,7 @@ class FrameRenderer {
   Image view_;  ///< the 3-D view (or a tile) when a panel or other tiles share the frame
   std::vector<render::Plot> plots_;
   std::vector<render::PlotArea> plot_areas_;
+  Mesh deformed_;  ///< a deformable mesh at the frame's time, before it is uploaded
 };
 
 /// The grid spacing for a scene unit and the extent to cover: a round number of scene units

@@ -1,6 +1,7 @@
 #include "pipeline/scene_setup.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -8,6 +9,7 @@
 #include <tuple>
 
 #include "io/geometry.hpp"
+#include "io/lsdyna_deck.hpp"
 #include "io/pose_csv.hpp"
 #include "io/run_file.hpp"
 #include "io/text.hpp"
@@ -30,6 +32,145 @@ void ScaleMesh(const Eigen::Vector3d& scale, Mesh* mesh) {
   for (Eigen::Vector3f& p : mesh->positions) p = p.cwiseProduct(s);
   if (scale.prod() < 0)
     for (auto& t : mesh->triangles) std::swap(t[1], t[2]);
+}
+
+// The node id of an LS-DYNA run's point track (its source ends in ": node ID", io/lsdyna.hpp).
+std::optional<std::int64_t> NodeIdOf(const PointTrack& p) {
+  const std::size_t at = p.source.rfind(": node ");
+  if (at == std::string::npos) return std::nullopt;
+  const std::string_view digits = std::string_view(p.source).substr(at + 7);
+  std::int64_t id = 0;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), id);
+  if (ec != std::errc() || end != digits.data() + digits.size()) return std::nullopt;
+  return id;
+}
+
+// A keyword deck's parts in the run's motion: which segment moves each rigid part.
+struct DeckParts {
+  KeywordDeck deck;
+  LsDynaUnits units;
+  std::map<std::int64_t, std::string> segment_of_part;  ///< rigid parts with a rigid body
+};
+
+// Reads the deck and matches its rigid parts to the run's rigid bodies: LS-DYNA numbers a rigid
+// part's rigid body by its part id, which LsDynaRun names rb<id> unless a legend titles it
+// (then, as LS-DYNA titles it, by the part's heading).
+DeckParts ReadDeckParts(const ModelSourceSpec& source, const PoseTrack& poses) {
+  DeckParts d;
+  d.deck = ReadKeywordDeck(source.file);
+  d.units = *source.units;
+  for (const DeckPart& part : d.deck.parts) {
+    if (!part.rigid) continue;
+    // A part merged into another rigid part (*CONSTRAINED_RIGID_BODIES) rides the main one's.
+    const DeckPart* main = d.deck.FindPart(d.deck.RigidBodyOf(part.id));
+    const DeckPart& p = main ? *main : part;
+    const std::string by_id = "rb" + std::to_string(p.id);
+    const std::string title(Trim(p.title));
+    if (poses.Find(by_id))
+      d.segment_of_part[part.id] = by_id;
+    else if (!title.empty() && poses.Find(title))
+      d.segment_of_part[part.id] = title;
+  }
+  return d;
+}
+
+// Each part a body: rigid parts on their rigid body's segment (placed by the inverse of its
+// first pose, since the deck's nodes are where the body starts), the others deformable, their
+// vertices on the nodes' tracks.
+void AddDeckBodies(const DeckParts& d, const std::string& poses_file, LoadedScene* scene) {
+  render::Model& model = scene->model;
+  const std::string deck_file = d.deck.files.front();
+  for (const std::string& w : d.deck.warnings) scene->warnings.push_back(w);
+  // The nodal tracks: all of the run's when none are drawn, else the drawn ones and copies of
+  // the others the deck needs.
+  if (model.points.empty() && !scene->run.points.empty()) {
+    model.points = std::move(scene->run.points);
+    scene->run.points.clear();
+    model.points_frame = render::Frame::kGround;  // LS-DYNA's nodes: the global frame
+  }
+  std::map<std::int64_t, std::uint32_t> track_of;
+  for (std::size_t i = 0; i < model.points.size(); ++i)
+    if (const auto id = NodeIdOf(model.points[i]))
+      track_of.emplace(*id, static_cast<std::uint32_t>(i));
+  std::map<std::int64_t, const PointTrack*> undrawn;
+  for (const PointTrack& p : scene->run.points)
+    if (const auto id = NodeIdOf(p)) undrawn.emplace(*id, &p);
+  const Eigen::Vector3f palette[] = {{0.85f, 0.45f, 0.20f}, {0.30f, 0.55f, 0.80f},
+                                     {0.45f, 0.70f, 0.35f}, {0.80f, 0.70f, 0.25f},
+                                     {0.60f, 0.45f, 0.75f}, {0.80f, 0.35f, 0.45f}};
+  std::size_t missing = 0, followed = 0, index = 0;
+  std::vector<std::string> unmatched_rigid, empty;
+  for (const DeckPart& part : d.deck.parts) {
+    DeckPartMesh pm = PartMesh(d.deck, part.id, d.units.metres);
+    const std::string name = Trim(part.title).empty() ? "part " + std::to_string(part.id)
+                                                      : std::string(Trim(part.title));
+    if (pm.mesh.triangles.empty()) {
+      empty.push_back(std::to_string(part.id));
+      continue;
+    }
+    const Eigen::Vector3f color = palette[index++ % std::size(palette)];
+    GeometryInfo info{name,
+                      deck_file,
+                      "LS-DYNA part " + std::to_string(part.id) + (part.rigid ? ", rigid" : ""),
+                      pm.mesh.triangles.size(),
+                      pm.shells + pm.solid_faces,
+                      0,
+                      pm.mesh.positions.size(),
+                      pm.mesh.Bounds()};
+    scene->geometry.push_back(info);
+    const auto seg = d.segment_of_part.find(part.id);
+    if (seg != d.segment_of_part.end()) {
+      const SegmentTrack* track = model.poses.Find(seg->second);
+      scene->meshes.push_back(std::move(pm.mesh));
+      model.bodies.push_back({name, scene->meshes.size() - 1, render::Anchor::kSegment, seg->second,
+                              track->poses.front().Inverse(), color});
+      continue;
+    }
+    if (part.rigid) unmatched_rigid.push_back(std::to_string(part.id) + " '" + name + "'");
+    render::Deformable def;
+    for (std::int64_t node : pm.vertex_node) {
+      auto it = track_of.find(node);
+      if (it == track_of.end()) {
+        if (const auto u = undrawn.find(node); u != undrawn.end()) {
+          model.points.push_back(*u->second);
+          it = track_of.emplace(node, static_cast<std::uint32_t>(model.points.size() - 1)).first;
+        }
+      }
+      if (it == track_of.end()) {
+        ++missing;
+        def.vertex_point.push_back(render::Deformable::kFixed);
+      } else {
+        ++followed;
+        def.vertex_point.push_back(it->second);
+      }
+    }
+    scene->meshes.push_back(std::move(pm.mesh));
+    def.mesh = scene->meshes.size() - 1;
+    const bool any = std::any_of(def.vertex_point.begin(), def.vertex_point.end(),
+                                 [](std::uint32_t k) { return k != render::Deformable::kFixed; });
+    if (any) model.deformables.push_back(std::move(def));
+    model.bodies.push_back({name, scene->meshes.size() - 1,
+                            model.points_frame == render::Frame::kGround ? render::Anchor::kGround
+                                                                         : render::Anchor::kSled,
+                            "", Pose{}, color});
+  }
+  auto list = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (const std::string& x : v) s += (s.empty() ? "" : ", ") + x;
+    return s;
+  };
+  if (!unmatched_rigid.empty())
+    scene->warnings.push_back(deck_file + ": rigid part(s) " + list(unmatched_rigid) +
+                              " have no rigid body in " + poses_file +
+                              " (rb<part id> or the part's title); drawn from their nodes");
+  if (missing > 0)
+    scene->warnings.push_back(deck_file + ": " + std::to_string(missing) + " of " +
+                              std::to_string(missing + followed) +
+                              " nodes of deformable parts are not in " + poses_file +
+                              "'s nodal output; they keep their deck positions");
+  if (!empty.empty())
+    scene->warnings.push_back(deck_file + ": part(s) " + list(empty) +
+                              " have no shell or solid elements (not drawn)");
 }
 
 }  // namespace
@@ -120,8 +261,9 @@ LoadedScene LoadSceneFiles(SceneSpec spec_in) {
     poses.file = spec.model->file;
     poses.format = "osim";
   }
-  scene.run =
-      ReadRunSource(poses, spec.file, spec.model ? std::optional(spec.model->file) : std::nullopt);
+  const bool deck = spec.model && IsKeywordDeckPath(spec.model->file);
+  scene.run = ReadRunSource(poses, spec.file,
+                            spec.model && !deck ? std::optional(spec.model->file) : std::nullopt);
   for (const std::string& w : spec.warnings) scene.warnings.push_back(w);
   for (const std::string& w : scene.run.warnings) scene.warnings.push_back(w);
   if (spec.points && spec.points->source) {
@@ -173,8 +315,13 @@ LoadedScene LoadSceneFiles(SceneSpec spec_in) {
   else
     model.sled = scene.run.sled;
 
+  std::optional<DeckParts> deck_parts;
+  if (deck) deck_parts = ReadDeckParts(*spec.model, model.poses);
+
   // Every model segment needs poses; poses of segments the model lacks are only a warning.
   std::set<std::string> modelled;
+  if (deck_parts)
+    for (const auto& [part, segment] : deck_parts->segment_of_part) modelled.insert(segment);
   for (const SegmentSpec& seg : spec.occupant.segments) {
     modelled.insert(seg.name);
     if (!model.poses.Find(seg.name))
@@ -183,10 +330,11 @@ LoadedScene LoadSceneFiles(SceneSpec spec_in) {
   }
   for (const auto& name : model.poses.order)
     if (!modelled.count(name))
-      scene.warnings.push_back(poses_file + ": segment '" + name + "' has poses but no geometry" +
-                               (spec.occupant.file.empty()
-                                    ? std::string(" (the scene has no occupant)")
-                                    : " in " + spec.occupant.file.string() + " (not drawn)"));
+      scene.warnings.push_back(
+          poses_file + ": segment '" + name + "' has poses but no geometry" +
+          (spec.occupant.file.empty()
+               ? std::string(deck ? " (no rigid part of the deck)" : " (the scene has no occupant)")
+               : " in " + spec.occupant.file.string() + " (not drawn)"));
 
   // Points drawn as spheres: all of the run's, or the ones named.
   if (spec.points) {
@@ -411,6 +559,7 @@ LoadedScene LoadSceneFiles(SceneSpec spec_in) {
          object.attach == Attach::kGround ? render::Anchor::kGround : render::Anchor::kSled, "",
          object.placement, object.color});
   }
+  if (deck_parts) AddDeckBodies(*deck_parts, poses_file, &scene);
   // Geometry whose faces all have zero area renders as nothing in a shaded view: say which.
   for (const auto& [mesh, bodies] : zero_area_bodies) {
     std::string names;

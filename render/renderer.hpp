@@ -41,6 +41,8 @@ class Renderer {
 
   /// Uploads a mesh; returns the index DrawItem::mesh refers to (0, 1, 2... in call order).
   std::size_t AddMesh(const Mesh& mesh);
+  /// Replaces mesh `index`'s geometry (a deformable part's vertices at this frame's time).
+  void UpdateMesh(std::size_t index, const Mesh& mesh);
   /// Draws one frame into `out` (resized to the renderer's size), rows top to bottom.
   void Draw(const DrawList& list, Image* out);
   /// GL_RENDERER and GL_VERSION, for `crashreel info` and bug reports.

@@ -78,6 +78,25 @@ bool Model::Shown(const Body& body, double t) const {
   return body.anchor != Anchor::kPoint || points.at(body.point).Sample(t).has_value();
 }
 
+void DeformMesh(const Model& model, const Deformable& deformable, const Mesh& base, double t,
+                Mesh* out) {
+  CRASHREEL_ASSERT(deformable.vertex_point.size() == base.positions.size());
+  if (out->triangles.size() != base.triangles.size() || out->edges.size() != base.edges.size()) {
+    out->triangles = base.triangles;
+    out->edges = base.edges;
+  }
+  out->positions.resize(base.positions.size());
+  for (std::size_t i = 0; i < base.positions.size(); ++i) {
+    const std::uint32_t k = deformable.vertex_point[i];
+    std::optional<Eigen::Vector3d> p;
+    if (k != Deformable::kFixed) {
+      CRASHREEL_ASSERT(k < model.points.size());
+      p = model.points[k].Sample(t);
+    }
+    out->positions[i] = p ? p->cast<float>() : base.positions[i];
+  }
+}
+
 DrawList BuildDrawList(const Model& model, double t, Frame frame, const Camera& camera,
                        const Style& style) {
   DrawList list;
@@ -250,6 +269,9 @@ std::vector<Eigen::Vector3d> FramingPoints(const Model& model, const std::vector
       if (range.Contains(t)) times.push_back(t);
   };
   for (const auto& [name, track] : model.poses.segments) add_track_times(track);
+  if (!model.deformables.empty() && !model.points.empty())  // the nodes' own instants
+    for (double t : model.points.front().time->times)
+      if (range.Contains(t)) times.push_back(t);
   for (const PoseTrack& run : model.compared)
     for (const auto& [name, track] : run.segments) add_track_times(track);
   if (model.sled) add_track_times(*model.sled);
@@ -289,8 +311,30 @@ std::vector<Eigen::Vector3d> FramingPoints(const Model& model, const std::vector
                         static_cast<double>(n - 1))));
     }
   }
+  // Deformable meshes: re-shaped at up to 24 of those instants (their support points cost
+  // 98 x vertices each time).
+  std::map<std::size_t, const Deformable*> deformable;
+  for (const Deformable& d : model.deformables) deformable[d.mesh] = &d;
+  std::vector<std::size_t> deform_used = used;
+  if (deform_used.size() > 24) {
+    std::vector<std::size_t> fewer;
+    for (std::size_t i = 0; i < 24; ++i)
+      fewer.push_back(used[static_cast<std::size_t>(
+          std::lround(static_cast<double>(i) * static_cast<double>(used.size() - 1) / 23.0))]);
+    deform_used.swap(fewer);
+  }
+  Mesh deformed;
   for (const Body& body : model.bodies) {
     if (body.decoration) continue;
+    if (const auto d = deformable.find(body.mesh); d != deformable.end()) {
+      for (std::size_t j : deform_used) {
+        const double t = times[j];
+        DeformMesh(model, *d->second, meshes.at(body.mesh), t, &deformed);
+        const Pose x = model.BodyPose(body, t, frame);
+        for (const Eigen::Vector3d& r : SupportPoints(deformed)) points.push_back(x * r);
+      }
+      continue;
+    }
     auto [it, inserted] = support.try_emplace(body.mesh);
     if (inserted) it->second = SupportPoints(meshes.at(body.mesh));
     const std::vector<Eigen::Vector3d>& hull = it->second;

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -77,6 +78,16 @@ struct Belt {
   double tension_full = 0;                       ///< N: the tension drawn full red
 };
 
+/// A mesh whose vertices move on their own (a deformable part of an LS-DYNA deck drawn from
+/// its moving nodes): vertex i follows point track `vertex_point[i]` (kFixed: it keeps the
+/// mesh's own position). Its body is fixed to the frame the points are given in, so the
+/// vertices are those points' coordinates.
+struct Deformable {
+  static constexpr std::uint32_t kFixed = 0xffffffffu;
+  std::size_t mesh = 0;
+  std::vector<std::uint32_t> vertex_point;
+};
+
 /// Bodies plus the motion that drives them. Occupant poses are in the sled frame; the sled
 /// track (optional) is the sled frame in the ground frame.
 struct Model {
@@ -89,6 +100,8 @@ struct Model {
   std::vector<Belt> belts;
   /// Other runs' occupant poses (sled frame), for bodies with Body::run > 0 (`compare:`).
   std::vector<PoseTrack> compared;
+  /// Meshes re-shaped every frame (DeformMesh); their bodies are ordinary kSled/kGround ones.
+  std::vector<Deformable> deformables;
 
   /// X_FrameGeometry of a body at time t (seconds).
   Pose BodyPose(const Body& body, double t, Frame frame) const;
@@ -135,6 +148,12 @@ struct DrawList {
   Style style;
 };
 
+/// The deformable's mesh at time t: `base` (the mesh as given) with each followed vertex at
+/// its point's position at t (interpolated; a point in a gap or without samples leaves the
+/// vertex where `base` has it). `out`'s triangles and edges are `base`'s.
+void DeformMesh(const Model& model, const Deformable& deformable, const Mesh& base, double t,
+                Mesh* out);
+
 DrawList BuildDrawList(const Model& model, double t, Frame frame, const Camera& camera,
                        const Style& style);
 
@@ -157,6 +176,7 @@ Eigen::Vector3f BeltColor(const Belt& belt, double t);
 /// segment does not inflate the view as its bounding box would. When the moving bodies times
 /// 98 times the instants pass 2 million points (thousands of points drawn), the moving bodies
 /// are placed at fewer instants (2 million / (98 x bodies), at least the first and the last).
+/// A deformable mesh is re-shaped (DeformMesh) at up to 24 of the instants.
 std::vector<Eigen::Vector3d> FramingPoints(const Model& model, const std::vector<Mesh>& meshes,
                                            TimeRange range, Frame frame, int samples = 200);
 

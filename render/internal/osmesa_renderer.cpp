@@ -225,20 +225,30 @@ std::string Renderer::Description() const {
 
 std::size_t Renderer::AddMesh(const Mesh& mesh) {
   Impl& m = *impl_;
+  m.meshes.emplace_back();
+  UpdateMesh(m.meshes.size() - 1, mesh);
+  return m.meshes.size() - 1;
+}
+
+void Renderer::UpdateMesh(std::size_t index, const Mesh& mesh) {
+  Impl& m = *impl_;
   m.MakeCurrent();
   const ShadingMesh s = PrepareShading(mesh);
-  GpuMesh g;
+  GpuMesh& g = m.meshes.at(index);
   g.closure = s.closure;
-  glGenVertexArrays(1, &g.surface_vao);
+  // Buffers made on first use, refilled after (a deformable mesh every frame).
+  const bool fresh = g.surface_vao == 0;
+  const GLenum usage = fresh ? GL_STATIC_DRAW : GL_STREAM_DRAW;
+  if (fresh) glGenVertexArrays(1, &g.surface_vao);
   glBindVertexArray(g.surface_vao);
-  glGenBuffers(1, &g.surface_vbo);
+  if (fresh) glGenBuffers(1, &g.surface_vbo);
   glBindBuffer(GL_ARRAY_BUFFER, g.surface_vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.vertices.size() * sizeof(ShadingVertex)),
-               s.vertices.data(), GL_STATIC_DRAW);
-  glGenBuffers(1, &g.surface_ebo);
+               s.vertices.data(), usage);
+  if (fresh) glGenBuffers(1, &g.surface_ebo);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.surface_ebo);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.triangle_indices.size() * 4),
-               s.triangle_indices.data(), GL_STATIC_DRAW);
+               s.triangle_indices.data(), usage);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(ShadingVertex),
                         reinterpret_cast<void*>(offsetof(ShadingVertex, position)));
@@ -249,23 +259,21 @@ std::size_t Renderer::AddMesh(const Mesh& mesh) {
 
   std::vector<std::uint32_t> indices = s.edge_indices;
   indices.insert(indices.end(), s.line_indices.begin(), s.line_indices.end());
-  glGenVertexArrays(1, &g.line_vao);
+  if (fresh) glGenVertexArrays(1, &g.line_vao);
   glBindVertexArray(g.line_vao);
-  glGenBuffers(1, &g.line_vbo);
+  if (fresh) glGenBuffers(1, &g.line_vbo);
   glBindBuffer(GL_ARRAY_BUFFER, g.line_vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.points.size() * sizeof(s.points[0])),
-               s.points.data(), GL_STATIC_DRAW);
+               s.points.data(), usage);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(s.points[0]), nullptr);
-  glGenBuffers(1, &g.line_ebo);
+  if (fresh) glGenBuffers(1, &g.line_ebo);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.line_ebo);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * 4), indices.data(),
-               GL_STATIC_DRAW);
+               usage);
   g.edge_count = static_cast<GLsizei>(s.edge_indices.size());
   g.line_count = static_cast<GLsizei>(s.line_indices.size());
   glBindVertexArray(0);
-  m.meshes.push_back(g);
-  return m.meshes.size() - 1;
 }
 
 void Renderer::Draw(const DrawList& list, Image* out) {

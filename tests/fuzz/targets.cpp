@@ -11,6 +11,7 @@
 #include "io/iso_mme.hpp"
 #include "io/lsda.hpp"
 #include "io/lsdyna_ascii.hpp"
+#include "io/lsdyna_deck.hpp"
 #include "io/opensim_model.hpp"
 #include "io/opensim_storage.hpp"
 #include "io/padding_csv.hpp"
@@ -120,6 +121,12 @@ void BinoutInput(std::string_view data, Dir dir) {
   (void)LsDynaRun(ReadBinout(path), LsDynaUnits{}, "binout");
 }
 
+// A keyword deck: read, then every part's surface.
+void KeywordDeckInput(std::string_view data, Dir) {
+  const KeywordDeck deck = ParseKeywordDeck(data, "fuzz.k");
+  for (const DeckPart& p : deck.parts) (void)PartMesh(deck, p.id, 0.001);
+}
+
 // One row per reader of untrusted text: name, seeds, the call. A new importer adds its row.
 constexpr Target kTargets[] = {
     {"pose_csv", "assets/postures assets/runs/provisional/sled.csv tests/fuzz/seeds/pose_csv",
@@ -153,6 +160,7 @@ constexpr Target kTargets[] = {
     {"nodout", "tests/fuzz/seeds/nodout", NodoutInput},
     {"rbdout", "tests/fuzz/seeds/rbdout", RbdoutInput},
     {"binout", "tests/fuzz/seeds/binout", BinoutInput},
+    {"keyword_deck", "tests/fuzz/seeds/keyword_deck", KeywordDeckInput},
 };
 
 void Link(const fs::path& target, const fs::path& link) {

@@ -16,6 +16,7 @@
 #include <set>
 
 #include "io/iso_mme.hpp"
+#include "io/lsdyna_deck.hpp"
 #include "io/output_file.hpp"
 #include "io/png.hpp"
 #include "io/sim_config.hpp"
@@ -64,6 +65,10 @@ constexpr const char* kUsage =
     "                                       and channels (code decoded, filter, unit, rate)\n"
     "  info binout|nodout|rbdout            LS-DYNA output: nodes, rigid bodies, states, time\n"
     "         [--units L-T-M]               range, other branches (units as stated: mm-ms-kg)\n"
+    "  info MODEL.k [--units L-T-M]         an LS-DYNA keyword deck: parts, nodes, elements,\n"
+    "                                       rigid parts, bounding box\n"
+    "  render|still MODEL.k --motion BINOUT a deck's parts moved by its binout (nodout, rbdout)\n"
+    "         --units L-T-M\n"
     "  info FILE.c3d | FILE.trc             markers (labels, rate, frames, units, gaps), analog\n"
     "                                       channels, C3D processor type and parameters\n"
     "  simulate CONFIG.yaml -o RUN_DIR      planar occupant run (assets/runs/*.yaml): poses.csv,\n"
@@ -276,7 +281,26 @@ LoadedScene LoadModelOrScene(const Arguments& a, const std::string& command) {
   if (ext == ".osim")
     return LoadSceneFiles(
         SceneOfModel(file, motion ? std::optional<std::filesystem::path>(*motion) : std::nullopt));
-  if (motion) throw UsageError("--motion goes with an OpenSim model (MODEL.osim), not a scene");
+  const auto* units = a.Value("--units");
+  if (IsKeywordDeckPath(file)) {
+    const std::string usage =
+        "crashreel " + command + " " + file.string() + " --motion binout0000 --units mm-ms-kg ...";
+    if (!motion) throw UsageError("a keyword deck needs its run: " + usage);
+    if (!units) throw UsageError("a keyword deck does not record its units; state them: " + usage);
+    LsDynaUnits u;
+    try {
+      u = ParseLsDynaUnits(*units);
+    } catch (const Error& e) {
+      throw UsageError(std::string("--units: ") + e.what());
+    }
+    return LoadSceneFiles(SceneOfDeck(file, *motion, u));
+  }
+  if (units)
+    throw UsageError("--units goes with an LS-DYNA keyword deck (MODEL.k --motion binout0000)");
+  if (motion)
+    throw UsageError(
+        "--motion goes with an OpenSim model (MODEL.osim) or a keyword deck (MODEL.k), not a "
+        "scene");
   return LoadSceneFiles(file);
 }
 
@@ -641,6 +665,8 @@ int Run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     const std::string& command = args[0];
     std::vector<Flag> flags = kOverrideFlags;
     flags.push_back({"--motion", true});  // with an OpenSim model in place of the scene
+    if (command == "still" || command == "render")
+      flags.push_back({"--units", true});  // with a keyword deck in place of the scene
     if (command == "still") {
       flags.insert(flags.end(),
                    {{"--output", true}, {"--time", true, true}, {"--frame", true, true}});

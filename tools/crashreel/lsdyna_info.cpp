@@ -1,5 +1,6 @@
 #include "tools/crashreel/lsdyna_info.hpp"
 
+#include <Eigen/Geometry>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -7,6 +8,7 @@
 
 #include "io/binout.hpp"
 #include "io/lsdyna_ascii.hpp"
+#include "io/lsdyna_deck.hpp"
 #include "io/run_file.hpp"
 #include "io/text.hpp"
 #include "sim/kinematics/error.hpp"
@@ -67,11 +69,60 @@ void PrintHistory(const LsDynaHistory& h, const LsDynaUnits* units, std::ostream
   }
 }
 
+void DeckInfo(const std::string& path, const LsDynaUnits* units, std::ostream& out,
+              std::ostream& err) {
+  const KeywordDeck deck = ReadKeywordDeck(path);
+  for (const std::string& w : deck.warnings) err << "warning: " << w << "\n";
+  out << "file      " << path << ": LS-DYNA keyword deck";
+  if (deck.files.size() > 1) out << " (and " << deck.files.size() - 1 << " included)";
+  out << "\n";
+  for (std::size_t i = 1; i < deck.files.size(); ++i) out << "  " << deck.files[i] << "\n";
+  out << "title     " << deck.title << "\n";
+  if (units)
+    out << "units     " << units->Name() << " (as stated with --units)\n";
+  else
+    out << "units     not recorded in a deck; state them with --units (e.g. mm-ms-kg), and as "
+           "model: { file, units } in a scene\n";
+  out << "nodes     " << deck.nodes.size() << "\n";
+  out << "elements  " << deck.shells.size() << " shells, " << deck.solids.size() << " solids\n";
+  std::size_t rigid = 0;
+  for (const DeckPart& p : deck.parts) rigid += p.rigid ? 1 : 0;
+  out << "parts     " << deck.parts.size() << " (" << rigid << " rigid: *MAT_RIGID)\n";
+  for (const DeckPart& p : deck.parts) {
+    const DeckPartMesh m = PartMesh(deck, p.id, 1.0);
+    char buffer[160];
+    std::snprintf(buffer, sizeof buffer,
+                  "  %10lld  %-11s %6zu shells %6zu solids (%zu outer faces)  ",
+                  static_cast<long long>(p.id), p.rigid ? "rigid" : "deformable", m.shells,
+                  m.solids, m.solid_faces);
+    out << buffer << p.title << "\n";
+  }
+  for (const DeckMerge& m : deck.merged)
+    out << "merged    part " << m.secondary << " into part " << m.main
+        << "'s rigid body (*CONSTRAINED_RIGID_BODIES)\n";
+  if (!deck.nodes.empty()) {
+    Eigen::AlignedBox3d box;
+    for (const DeckNode& n : deck.nodes) box.extend(n.x);
+    const char* axes = "xyz";
+    out << "bounds   ";
+    for (int k = 0; k < 3; ++k)
+      out << " " << axes[k] << " " << G(box.min()[k] + 0.0) << " .. " << G(box.max()[k] + 0.0)
+          << (k < 2 ? "," : "");
+    if (units)
+      out << " " << units->length << " (x " << G(box.min().x() * units->metres) << " .. "
+          << G(box.max().x() * units->metres) << " m)";
+    else
+      out << " (the deck's length unit)";
+    out << "\n";
+  }
+}
+
 }  // namespace
 
 bool IsLsDynaFile(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return false;
+  if (IsKeywordDeckPath(path)) return true;
   const std::string format = [&] {
     try {
       return RunFormatOf(path);
@@ -82,7 +133,7 @@ bool IsLsDynaFile(const std::string& path) {
   return format == "binout" || format == "nodout" || format == "rbdout";
 }
 
-int LsDynaInfoCommand(const Arguments& a, std::ostream& out, std::ostream&) {
+int LsDynaInfoCommand(const Arguments& a, std::ostream& out, std::ostream& err) {
   if (a.positional.size() != 1) throw UsageError("'info' takes one file");
   const std::string& path = a.positional[0];
   std::optional<LsDynaUnits> units;
@@ -94,6 +145,10 @@ int LsDynaInfoCommand(const Arguments& a, std::ostream& out, std::ostream&) {
     }
   }
   const LsDynaUnits* stated = units ? &*units : nullptr;
+  if (IsKeywordDeckPath(path)) {
+    DeckInfo(path, stated, out, err);
+    return 0;
+  }
   const std::string format = RunFormatOf(path);
   if (format != "binout") {
     const LsDynaHistory h = ReadLsDynaAscii(path);
