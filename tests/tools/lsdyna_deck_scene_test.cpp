@@ -199,5 +199,97 @@ TEST(DeckScene, StillsMoveAndInfoSummarises) {
   EXPECT_FALSE(fs::exists(dir / "c.png"));
 }
 
+// Pixels of a colour family: orange (the first part's colour, r well above b) or blue (the
+// second's, b well above r), whatever the shading; their count and centroid.
+struct Blob {
+  double count = 0;
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+};
+Blob Pixels(const Image& image, bool orange) {
+  Blob b;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t* p = image.Pixel(x, y);
+      const int d = orange ? p[0] - p[2] : p[2] - p[0];
+      if (d < 60) continue;
+      b.count += 1;
+      b.centroid += Eigen::Vector2d(x, y);
+    }
+  if (b.count > 0) b.centroid /= b.count;
+  return b;
+}
+
+// Predictable pixels: a plate (deformable, 4 nodes) and a rigid block both translated 60 mm in
+// x over the run, seen from the top: in the two stills each covers the same number of pixels,
+// and both move by the same number of pixels.
+TEST(DeckScene, TranslatedPartsMoveTheSamePixels) {
+  LsDynaHistory h;
+  h.title = "translation";
+  for (int k = 0; k <= 2; ++k) {
+    h.node_times.push_back(k);
+    h.body_times.push_back(k);
+  }
+  KeywordDeck d;
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3d x0(60.0 * (i % 2), 60.0 * (i / 2), 0);
+    d.nodes.push_back({1 + i, x0});
+    LsDynaNode n;
+    n.id = 1 + i;
+    for (int k = 0; k <= 2; ++k) n.position.push_back(x0 + Eigen::Vector3d(30.0 * k, 0, 0));
+    h.nodes.push_back(n);
+  }
+  LsDynaRigidBody body;
+  body.id = 2;
+  const Eigen::Vector3d c(30, 120, 0);
+  for (int k = 0; k <= 2; ++k) {
+    body.position.push_back(c + Eigen::Vector3d(30.0 * k, 0, 0));
+    body.rows.push_back(Eigen::Matrix3d::Identity());
+  }
+  h.bodies.push_back(body);
+  int id = 11;
+  for (int z = 0; z < 2; ++z)
+    for (int y = 0; y < 2; ++y)
+      for (int x = 0; x < 2; ++x)
+        d.nodes.push_back({id++, c + Eigen::Vector3d(x ? 20 : -20, y ? 20 : -20, z ? 5 : -5)});
+  for (std::size_t k = 0; k < d.nodes.size(); ++k) d.node_index[d.nodes[k].id] = k;
+  d.parts.push_back({1, "plate", 1, 1, false, "", 0});
+  d.parts.push_back({2, "block", 2, 2, true, "", 0});
+  d.shells.push_back({1, 1, {1, 2, 4, 3, 0, 0, 0, 0}, 0, 0});
+  d.solids.push_back({2, 2, {11, 12, 14, 13, 15, 16, 18, 17}, 0, 0});
+  const fs::path dir = test::ScratchDir("deck_scene_pixels");
+  test::WriteFile(dir, "model.k", FormatKeywordDeck(d));
+  test::WriteFile(dir, "binout0000", FormatBinout(h)[0]);
+  test::WriteFile(dir, "scene.yaml",
+                  "model: { file: model.k, units: mm-ms-kg }\n"
+                  "poses: binout0000\n"
+                  "units: mm\n"
+                  "view: { grid: false }\n"
+                  "overlay: { time: false }\n"
+                  "camera: { preset: top }\n"
+                  "output: { size: [320, 240] }\n");
+  Blob plate[2], block[2];
+  for (int k = 0; k < 2; ++k) {
+    const fs::path png = dir / (k ? "end.png" : "start.png");
+    const auto r = Cli(
+        {"still", (dir / "scene.yaml").string(), "--time", k ? "2ms" : "0", "-o", png.string()});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Image image = ReadPng(png);
+    plate[k] = Pixels(image, true);
+    block[k] = Pixels(image, false);
+    ASSERT_GT(plate[k].count, 500);
+    ASSERT_GT(block[k].count, 200);
+  }
+  EXPECT_NEAR(plate[1].count / plate[0].count, 1.0, 0.03);
+  EXPECT_NEAR(block[1].count / block[0].count, 1.0, 0.03);
+  const Eigen::Vector2d plate_move = plate[1].centroid - plate[0].centroid;
+  const Eigen::Vector2d block_move = block[1].centroid - block[0].centroid;
+  EXPECT_GT(plate_move.norm(), 20);  // 60 mm of a view about 240 mm across
+  EXPECT_LT((plate_move - block_move).norm(), 1.0)
+      << plate_move.transpose() << " vs " << block_move.transpose();
+  // The plate is 60 mm wide and moves 60 mm: its centroid moves one plate width, the width of
+  // its pixels along the motion (sqrt of the area, the plate being square).
+  EXPECT_NEAR(plate_move.norm(), std::sqrt(plate[0].count), 0.05 * std::sqrt(plate[0].count));
+}
+
 }  // namespace
 }  // namespace crashreel
