@@ -581,6 +581,8 @@ void OccupantModel::Evaluate(double t, const VectorQ& q, const VectorQ& qd, Eval
   out->sphere_vector.assign(env.sphere_contacts.size(), Vector2d::Zero());
   out->contact_point.assign(env.contacts.size(), Vector2d::Zero());
   out->contact_vector.assign(env.contacts.size(), Vector2d::Zero());
+  out->contact_sled_point.assign(env.contacts.size(), Vector2d::Zero());
+  out->contact_normal.assign(env.contacts.size(), Vector2d::Zero());
   out->belt_force.assign(env.belts.size(), 0.0);
   out->belt_elongation.assign(env.belts.size(), 0.0);
   if (options_.contacts) {
@@ -626,6 +628,8 @@ void OccupantModel::Evaluate(double t, const VectorQ& q, const VectorQ& qd, Eval
       out->contact_deflection[c] = touch.depth;
       out->contact_point[c] = p_f;
       out->contact_vector[c] = force;
+      out->contact_sled_point[c] = touch.point;
+      out->contact_normal[c] = touch.push;
       out->contact_friction[c] = ft;
       out->contact_rate[c] = rate;
     }

@@ -230,6 +230,10 @@ struct Evaluation {
   /// Where each surface contact's force acts on the segment and the force itself (on the
   /// segment, formulation frame); each sphere contact's force on segment a.
   std::vector<Eigen::Vector2d> contact_point, contact_vector, sphere_vector;
+  /// Each surface contact in the sled frame as its law used it: the point of action (the
+  /// ellipse's boundary point, SolidTouch::point) and the direction of the normal force on the
+  /// segment (SolidTouch::push, unit); zero while apart.
+  std::vector<Eigen::Vector2d> contact_sled_point, contact_normal;
   std::vector<double> belt_force, belt_elongation;
   SpineLoads spine;                              ///< the lumbar column (when the occupant has one)
   double time = 0;                               ///< s

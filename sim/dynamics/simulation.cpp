@@ -662,6 +662,11 @@ RunResult Simulate(const SimulationConfig& config, const std::function<void(doub
     add(env.belts[i].name == "shoulder_belt" ? "torso_strap" : env.belts[i].name, Quantity::kForce,
         env.belts[i].name + " tension",
         [i](const Evaluation& e, const Vector2d&) { return e.belt_force[i]; });
+  struct Where {
+    std::size_t first;  // the signal of its _px (then _pz, _fx, _fz)
+    std::size_t contact;
+  };
+  std::vector<Where> where;
   for (std::size_t i = 0; i < env.contacts.size(); ++i) {
     const PlaneContact& c = env.contacts[i];
     const std::string base = env.surfaces[c.surface].name + "_" + segments[c.segment].name + "_" +
@@ -670,6 +675,21 @@ RunResult Simulate(const SimulationConfig& config, const std::function<void(doub
         [i](const Evaluation& e, const Vector2d&) { return e.contact_force[i]; });
     add(base + "_deflection", Quantity::kLength, "penetration depth",
         [i](const Evaluation& e, const Vector2d&) { return e.contact_deflection[i]; });
+    // Where the law applied the normal force and its components (sled frame): the arrows of
+    // `forces:`. Kept only for contacts that touched (below).
+    where.push_back({signals.size(), i});
+    add(base + "_px", Quantity::kLength, "point of action x (sled frame; 0 while apart)",
+        [i](const Evaluation& e, const Vector2d&) { return e.contact_sled_point[i].x(); });
+    add(base + "_pz", Quantity::kLength, "point of action z (sled frame; 0 while apart)",
+        [i](const Evaluation& e, const Vector2d&) { return e.contact_sled_point[i].y(); });
+    add(base + "_fx", Quantity::kForce, "normal force on the segment, sled x",
+        [i](const Evaluation& e, const Vector2d&) {
+          return e.contact_force[i] * e.contact_normal[i].x();
+        });
+    add(base + "_fz", Quantity::kForce, "normal force on the segment, sled z",
+        [i](const Evaluation& e, const Vector2d&) {
+          return e.contact_force[i] * e.contact_normal[i].y();
+        });
   }
   for (std::size_t i = 0; i < env.sphere_contacts.size(); ++i) {
     add(env.sphere_contacts[i].name + "_force", Quantity::kForce, "normal force",
@@ -763,7 +783,18 @@ RunResult Simulate(const SimulationConfig& config, const std::function<void(doub
   }
   r.energy_error = r.peak_kinetic_energy > 0 ? max_residual / r.peak_kinetic_energy : 0;
   r.channel_time = TimeBase::Of(std::move(channel_times));
-  for (Signal& sig : signals) {
+  // A contact that never touched has no point of action: its four channels are left out.
+  std::vector<bool> keep(signals.size(), true);
+  for (const Where& w : where) {
+    bool touched = false;
+    for (double f : signals[w.first + 2].channel.values) touched = touched || f != 0;
+    for (double f : signals[w.first + 3].channel.values) touched = touched || f != 0;
+    if (!touched)
+      for (std::size_t k = 0; k < 4; ++k) keep[w.first + k] = false;
+  }
+  for (std::size_t k = 0; k < signals.size(); ++k) {
+    if (!keep[k]) continue;
+    Signal& sig = signals[k];
     sig.channel.time = r.channel_time;
     sig.channel.values.resize(r.channel_time->times.size());  // a diverged run stops mid-sample
     r.channels.push_back(std::move(sig.channel));

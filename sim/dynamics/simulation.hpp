@@ -162,7 +162,9 @@ struct RunResult {
   /// head_az, head_ar (and chest_, pelvis_) accelerations of the segment in its own axes;
   /// lumbar_fx, lumbar_fz (SAE J211: compression negative) and lumbar_compression; lap_belt and
   /// torso_strap (the shoulder belt) tensions; each contact's <surface>_<segment>_<ellipse>_force
-  /// and _deflection; head_knee_..._force and _deflection.
+  /// and _deflection, and, for a contact that touched, its point of action _px, _pz and its
+  /// normal force's components _fx, _fz (sled frame: Evaluation::contact_sled_point and
+  /// contact_normal); head_knee_..._force and _deflection.
   std::shared_ptr<const TimeBase> channel_time;
   std::vector<Channel> channels;
   // Summary.

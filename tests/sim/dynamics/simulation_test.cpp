@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -238,6 +239,67 @@ TEST(Simulation, SeedBulkheadCaseStrikesTheBulkhead) {
   EXPECT_LT(before, 0);
   EXPECT_GE(at, 0);
   EXPECT_LT(at, 0.05 * kInch);  // one step at 13 m/s: 1.3 mm
+}
+
+// The point and direction the bulkhead's law used, as the run records them (channels
+// bulkhead_head_skull_px, _pz, _fx, _fz): at every pose sample in contact the point lies on
+// the skull's contact ellipse (from the written pose), where the ellipse's outward normal is
+// opposite to the force, its depth behind the bulkhead face is the recorded deflection, and the
+// force is the face's normal (aft) times the recorded normal force.
+TEST(Simulation, ContactPointAndDirectionAreTheLaws) {
+  SimulationConfig c;
+  c.sled.pulse = Pulse::Triangle(16.9 * kStandardGravity, 0.080, 0.160);
+  c.sled.initial_speed = 44 * 12 * kInch;
+  c.front = FrontKind::kBulkhead;
+  c.row_pitch = 35 * kInch;
+  c.front_contact.law.kind = ForceLaw::Kind::kExponential;
+  c.front_contact.law.A = 720 * kPoundForce;
+  c.front_contact.law.B = 0.71 / kInch;
+  c.front_contact.damping.viscous = 1.0 * kPoundForce / kInch;
+  const RunResult r = Simulate(c);
+  const std::string base = "bulkhead_head_skull";
+  const Channel *force = r.Find(base + "_force"), *depth = r.Find(base + "_deflection");
+  const Channel *px = r.Find(base + "_px"), *pz = r.Find(base + "_pz");
+  const Channel *fx = r.Find(base + "_fx"), *fz = r.Find(base + "_fz");
+  ASSERT_TRUE(force && depth && px && pz && fx && fz);
+  EXPECT_EQ(px->quantity, Quantity::kLength);
+  EXPECT_EQ(fx->quantity, Quantity::kForce);
+  // Contacts that never touched carry no point (the bulkhead's arms: none of them reach it).
+  for (const Channel& ch : r.channels)
+    if (ch.name.size() > 3 && ch.name.compare(ch.name.size() - 3, 3, "_px") == 0) {
+      const Channel* f = r.Find(ch.name.substr(0, ch.name.size() - 3) + "_force");
+      ASSERT_NE(f, nullptr) << ch.name;
+      EXPECT_GT(*std::max_element(f->values.begin(), f->values.end()), 0) << ch.name;
+    }
+  const std::size_t head = 3;
+  ASSERT_EQ(r.segment_names[head], "head");
+  const ContactEllipse& skull = c.occupant[head].ellipses[0];
+  int checked = 0;
+  for (std::size_t k = 0; k < r.pose_times.size(); ++k) {
+    const std::size_t j = static_cast<std::size_t>(std::lround(r.pose_times[k] / 1e-4));
+    ASSERT_NEAR(r.channel_time->times[j], r.pose_times[k], 1e-9);
+    if (!(force->values[j] > 0)) continue;
+    ++checked;
+    const double theta = r.pose_pitch[k][head];
+    const Eigen::Vector2d centre =
+        r.pose_position[k][head] +
+        PitchMatrix(theta) * Eigen::Vector2d(skull.centre.x(), skull.centre.z());
+    const Eigen::Matrix2d axes = PitchMatrix(theta + skull.pitch);
+    const Eigen::Vector2d p(px->values[j], pz->values[j]), f(fx->values[j], fz->values[j]);
+    const Eigen::Vector2d local = axes.transpose() * (p - centre);
+    const double on = std::pow(local.x() / skull.a, 2) + std::pow(local.y() / skull.c, 2);
+    EXPECT_NEAR(on, 1, 1e-6) << r.pose_times[k];
+    // The ellipse's outward normal there (the gradient of its equation) and the force.
+    const Eigen::Vector2d outward =
+        (axes * Eigen::Vector2d(local.x() / (skull.a * skull.a), local.y() / (skull.c * skull.c)))
+            .normalized();
+    EXPECT_NEAR(f.norm(), force->values[j], 1e-9 * force->values[j]) << r.pose_times[k];
+    EXPECT_NEAR((outward + f.normalized()).norm(), 0, 1e-6) << r.pose_times[k];
+    EXPECT_NEAR((f.normalized() - Eigen::Vector2d(-1, 0)).norm(), 0, 1e-9) << r.pose_times[k];
+    EXPECT_NEAR(p.x() - c.row_pitch, depth->values[j], 1e-9) << r.pose_times[k];
+  }
+  std::printf("%d pose samples in contact checked\n", checked);
+  EXPECT_GT(checked, 5);
 }
 
 // A step far too coarse for a stiff cushion: the state stops being finite, the run says when
