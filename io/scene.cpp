@@ -328,6 +328,58 @@ OccupantSpec LoadOccupant(const std::filesystem::path& path) {
   return occupant;
 }
 
+namespace {
+
+// `force_scale: 500 lbf per in` (a number, a force unit, "per", an optional number and a
+// length unit): the force drawn as one length.
+ForceScaleSpec ParseForceScale(const Reader& r, const YAML::Node& v) {
+  const std::string text = r.String(v, "force_scale");
+  auto why = [](const std::string& what) {
+    return "force_scale: " + what +
+           " (write it as a force per length, e.g. '500 lbf per in' or '2 kN per cm')";
+  };
+  const std::size_t per = text.find(" per ");
+  if (per == std::string::npos) r.Fail(v, why("'" + text + "' has no ' per '"));
+  // A number and a unit: "500 lbf", "1 in", "in".
+  auto quantity = [&](std::string part, bool number_needed, Quantity want, const char* what) {
+    part.erase(0, part.find_first_not_of(' '));
+    part.erase(part.find_last_not_of(' ') + 1);
+    double value = 1;
+    const char* begin = part.data();
+    const char* end = part.data() + part.size();
+    const auto [ptr, ec] = std::from_chars(begin, end, value);
+    if (ec != std::errc()) {
+      if (number_needed) r.Fail(v, why("'" + part + "' does not start with a number"));
+      value = 1;
+    } else {
+      begin = ptr;
+    }
+    std::string unit_name(begin, end);
+    unit_name.erase(0, unit_name.find_first_not_of(' '));
+    const auto u = ParseUnit(unit_name);
+    if (!std::isfinite(value) || !(value > 0))
+      r.Fail(v, why("'" + part + "' is not a positive " + what));
+    if (!u || u->quantity != want)
+      r.Fail(v, why("'" + unit_name + "' is not a unit of " + what + " (one of " + UnitNames(want) +
+                    ")"));
+    return std::tuple<double, std::string, double>{value, unit_name, u->to_si};
+  };
+  const auto [force, force_unit, force_si] =
+      quantity(text.substr(0, per), true, Quantity::kForce, "force");
+  const auto [length, length_unit, length_si] =
+      quantity(text.substr(per + 5), false, Quantity::kLength, "length");
+  (void)length_unit;
+  ForceScaleSpec s;
+  s.force = force;
+  s.force_unit = force_unit;
+  s.force_to_si = force_si;
+  s.metres_per_newton = length * length_si / (force * force_si);
+  s.line = Reader::Line(v);
+  return s;
+}
+
+}  // namespace
+
 SceneSpec LoadScene(const std::filesystem::path& path) {
   const Reader r(path);
   SceneSpec scene;
@@ -336,9 +388,10 @@ SceneSpec LoadScene(const std::filesystem::path& path) {
   bool have_poses = false, have_occupant = false, have_grid = false;
   r.ForEach(
       r.root(), "the scene",
-      {"poses", "sled", "occupant", "units", "objects", "seat2", "view", "camera", "output",
-       "overlay", "points", "segments_from_markers", "traces", "belts", "model", "panel", "compare",
-       "tiles"},
+      {"poses",  "sled",       "occupant", "units",   "objects", "seat2",
+       "view",   "camera",     "output",   "overlay", "points",  "segments_from_markers",
+       "traces", "belts",      "model",    "panel",   "compare", "tiles",
+       "forces", "force_scale"},
       [&](const std::string& key, const YAML::Node& value) {
         if (key == "poses") {
           scene.poses = ParseRunSource(r, value, "poses");
@@ -433,6 +486,8 @@ SceneSpec LoadScene(const std::filesystem::path& path) {
           if (!have_run)
             r.Fail(value, "compare needs run: (the run file or folder to draw as a ghost)");
           scene.compare = c;
+        } else if (key == "force_scale") {
+          scene.force_scale = ParseForceScale(r, value);
         } else if (key == "sled") {
           scene.sled = r.File(value, "sled");
         } else if (key == "occupant") {
@@ -466,7 +521,7 @@ SceneSpec LoadScene(const std::filesystem::path& path) {
               });
         } else if (key == "camera" || key == "seat2" || key == "points" ||
                    key == "segments_from_markers" || key == "traces" || key == "belts" ||
-                   key == "panel") {
+                   key == "panel" || key == "forces") {
           // Lengths in these are read after `units` is known.
         } else if (key == "output") {
           r.ForEach(value, "output", {"size", "fps", "slowdown", "crf", "preset", "antialias"},
@@ -699,6 +754,86 @@ SceneSpec LoadScene(const std::filesystem::path& path) {
       if (b.name.empty()) b.name = "belt " + std::to_string(scene.belts.size() + 1);
       scene.belts.push_back(std::move(b));
     }
+  }
+  if (const YAML::Node forces = r.root()["forces"]; forces.IsDefined()) {
+    if (!forces.IsSequence())
+      r.Fail(forces,
+             "forces must be a list of { contact }, { belt } or { force, direction } / "
+             "{ components } at { segment, point }, { sled } or { ground }");
+    for (const YAML::Node& item : forces) {
+      ForceSpec f;
+      f.line = Reader::Line(item);
+      int kinds = 0, places = 0;
+      bool have_direction = false;
+      r.ForEach(item, "forces entry",
+                {"contact", "y", "belt", "force", "direction", "components", "segment", "point",
+                 "sled", "ground", "pull", "color"},
+                [&](const std::string& k, const YAML::Node& v) {
+                  if (k == "contact") {
+                    f.kind = ForceSpec::Kind::kContact, ++kinds;
+                    f.contact = r.String(v, "forces.contact");
+                  } else if (k == "belt") {
+                    f.kind = ForceSpec::Kind::kBelt, ++kinds;
+                    f.belt = r.String(v, "forces.belt");
+                  } else if (k == "force") {
+                    f.kind = ForceSpec::Kind::kChannels, ++kinds;
+                    f.force = r.String(v, "forces.force");
+                  } else if (k == "components") {
+                    f.kind = ForceSpec::Kind::kChannels, ++kinds;
+                    if (!v.IsSequence() || (v.size() != 2 && v.size() != 3))
+                      r.Fail(v, "forces.components must be [x, z] or [x, y, z] channel names");
+                    for (const YAML::Node& n : v)
+                      f.components.push_back(r.String(n, "forces.components"));
+                  } else if (k == "y") {
+                    f.y = r.Number(v, "forces.y") * unit;
+                  } else if (k == "direction") {
+                    f.direction = r.Vector<3>(v, "forces.direction", "[x, y, z]");
+                    if (!(f.direction.norm() > 0))
+                      r.Fail(v, "forces.direction must not be [0, 0, 0]");
+                    f.direction.normalize();
+                    have_direction = true;
+                  } else if (k == "segment") {
+                    ++places;
+                    f.at.on = BeltSpec::PathPoint::On::kSegment;
+                    f.at.segment = r.String(v, "forces.segment");
+                  } else if (k == "point") {
+                    f.at.point = r.Vector<3>(v, "forces.point", "[x, y, z]") * unit;
+                  } else if (k == "sled" || k == "ground") {
+                    ++places;
+                    f.at.on = k == "sled" ? BeltSpec::PathPoint::On::kSled
+                                          : BeltSpec::PathPoint::On::kGround;
+                    f.at.point = r.Vector<3>(v, "forces." + k, "[x, y, z]") * unit;
+                  } else if (k == "pull") {
+                    f.pull = r.Bool(v, "forces.pull");
+                  } else {
+                    f.color = r.Color(v, "forces.color");
+                  }
+                });
+      f.at.line = f.line;
+      if (kinds != 1)
+        r.Fail(item,
+               "a forces entry needs one of contact:, belt:, force: (with direction:) or "
+               "components:");
+      const bool channels = f.kind == ForceSpec::Kind::kChannels;
+      if (channels && places != 1)
+        r.Fail(item,
+               "forces: channels need their point of action: { segment: NAME, point: [x, y, z] }, "
+               "sled: [x, y, z] or ground: [x, y, z]");
+      if (!channels && places > 0)
+        r.Fail(item, std::string("forces: a ") + (f.belt.empty() ? "contact" : "belt") +
+                         " has its own point of action (no segment:, sled: or ground:)");
+      if (!f.force.empty() && !have_direction)
+        r.Fail(item, "forces.force needs direction: [x, y, z] (in the point's frame)");
+      if (f.force.empty() && have_direction)
+        r.Fail(item["direction"], "forces.direction goes with force: (a magnitude channel)");
+      if (item["point"].IsDefined() && f.at.on != BeltSpec::PathPoint::On::kSegment)
+        r.Fail(item["point"], "forces.point goes with segment: (a point in that segment's frame)");
+      if (item["y"].IsDefined() && f.kind != ForceSpec::Kind::kContact)
+        r.Fail(item["y"], "forces.y is a contact's lateral place (goes with contact:)");
+      scene.forces.push_back(std::move(f));
+    }
+    if (!scene.force_scale)
+      r.Fail(forces, "forces need force_scale: (e.g. '500 lbf per in': the force of one length)");
   }
   if (const YAML::Node panel = r.root()["panel"]; panel.IsDefined()) {
     PanelSpec p;

@@ -214,6 +214,35 @@ struct BeltSpec {
   int line = 0;
 };
 
+/// A force drawn as an arrow (`forces:` entries), one of: a simulated run's contact (`contact:`
+/// the channels' base name, e.g. bulkhead_head_skull: its _force, its point of action _px, _pz
+/// and its normal force's components _fx, _fz, sled frame; `y:` its lateral place), a belt of
+/// `belts:` (`belt:` its name: its tension at its end anchors), or channels of any run: `force:`
+/// a magnitude along a fixed `direction:`, or `components: [x, y, z]` (channel names; [x, z]
+/// for a planar run), at a point `{ segment, point }`, `sled: [x, y, z]` or `ground: [x, y, z]`
+/// (the direction and components in that frame); `pull: true` starts the arrow at the point.
+struct ForceSpec {
+  enum class Kind { kContact, kBelt, kChannels } kind = Kind::kContact;
+  std::string contact, belt;
+  double y = 0;  ///< m, for a contact
+  std::string force;
+  std::vector<std::string> components;                  ///< 2 (x, z) or 3 (x, y, z) channel names
+  BeltSpec::PathPoint at;                               ///< for channels: the point of action
+  Eigen::Vector3d direction = Eigen::Vector3d::Zero();  ///< with force:, unit
+  bool pull = false;
+  std::optional<Eigen::Vector3f> color;
+  int line = 0;
+};
+
+/// `force_scale: 500 lbf per in`: the force that draws an arrow of one length unit.
+struct ForceScaleSpec {
+  double metres_per_newton = 0;
+  double force = 0;        ///< the stated force in its unit (500)
+  std::string force_unit;  ///< "lbf"
+  double force_to_si = 1;  ///< N per force_unit
+  int line = 0;
+};
+
 /// One plot of the panel: channels of the scene's run (crashreel names: head_ar, lumbar_fz...).
 struct PanelPlotSpec {
   std::vector<std::string> channels;
@@ -279,6 +308,8 @@ struct SceneSpec {
   std::vector<MarkerSegmentSpec> segments_from_markers;
   std::vector<TraceSpec> traces;
   std::vector<BeltSpec> belts;
+  std::vector<ForceSpec> forces;
+  std::optional<ForceScaleSpec> force_scale;
   std::optional<CompareSpec> compare;
   std::optional<TilesSpec> tiles;
   std::optional<PanelSpec> panel;

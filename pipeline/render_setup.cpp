@@ -9,6 +9,7 @@
 #include "pipeline/plots.hpp"
 #include "render/framing.hpp"
 #include "sim/kinematics/error.hpp"
+#include "sim/kinematics/units.hpp"
 
 namespace crashreel::pipeline {
 namespace {
@@ -192,7 +193,7 @@ FrameRenderer::FrameRenderer(const RenderSetup& setup)
                                      std::round(0.02 * setup.output.height));
   }
   const OverlaySpec& o = setup.overlay;
-  if (o.time || o.frame || !o.title.empty() || !setup.legend.empty())
+  if (o.time || o.frame || !o.title.empty() || !setup.legend.empty() || setup.force_key)
     text_ = std::make_unique<render::TextOverlay>(setup.output.height, setup.style.background);
   if (!setup.tiles.empty())
     tile_text_ = std::make_unique<render::TextOverlay>(
@@ -201,6 +202,52 @@ FrameRenderer::FrameRenderer(const RenderSetup& setup)
 }
 
 FrameRenderer::~FrameRenderer() = default;
+
+double ForceKeyForce(const ForceScaleSpec& key, double pixels_per_metre, double view_height) {
+  // The smallest 1, 2, 5 x 10^k multiple of the scale's force at least 1/16 of the view high.
+  const double min_length = view_height / 16;
+  double multiple = 1;
+  for (int decade = -6; decade <= 9; ++decade)
+    for (double m : {1.0, 2.0, 5.0}) {
+      const double candidate = m * std::pow(10.0, decade);
+      const double length =
+          candidate * key.force * key.force_to_si * key.metres_per_newton * pixels_per_metre;
+      if (length >= min_length) return candidate * key.force;
+      multiple = candidate;
+    }
+  return multiple * key.force;
+}
+
+double PixelsPerMetre(const render::Camera& camera, double view_height) {
+  if (camera.projection == render::Projection::kOrthographic)
+    return view_height / camera.ortho_height;
+  // At the target's depth.
+  const double distance = (camera.target - camera.eye).norm();
+  return view_height / (2 * distance * std::tan(0.5 * camera.fov_deg * kDegToRad));
+}
+
+void FrameRenderer::DrawForceKey(double t, Image* out) {
+  const ForceScaleSpec& key = *setup_.force_key;
+  // The first view's camera (a tile's when the frame is tiled): the key is to its scale.
+  const bool tiled = !setup_.tiles.empty();
+  const render::PlotArea& area = tiled ? setup_.tiles.front().area : setup_.view_area;
+  const render::Camera camera = tiled ? setup_.AtTile(0, t).camera : setup_.At(t).camera;
+  const double ppm = PixelsPerMetre(camera, area.height);
+  const double force = ForceKeyForce(key, ppm, area.height);
+  const double length = force * key.force_to_si * key.metres_per_newton * ppm;
+  char label[64];
+  std::snprintf(label, sizeof label, "%g %s", force, key.force_unit.c_str());
+  render::PlotStyle style;
+  style.font = std::max(9.0, 13.0 * setup_.output.height / 720.0);
+  style.line_width = 1.5 * std::max(1.0, setup_.output.height / 720.0);
+  style.background = setup_.style.background;
+  const double margin = std::round(0.02 * setup_.output.height);
+  const render::PlotArea& view = setup_.view_area;
+  // Bottom right of the view, above a tile's label when tiled.
+  const double bottom = view.y + view.height - margin - (tiled ? 2.2 * style.font : 0);
+  render::DrawArrowKey(length, label, render::ForceArrow().color, view.x + view.width - margin,
+                       bottom, out, style);
+}
 
 void FrameRenderer::Draw(double t, std::int64_t frame, Image* out) {
   const int w = setup_.output.width, h = setup_.output.height;
@@ -271,6 +318,21 @@ void FrameRenderer::Draw(double t, std::int64_t frame, Image* out) {
       render::DrawPlot(plots_[i], plot_areas_[i], out, style);
     }
   }
+  if (setup_.force_key) DrawForceKey(t, out);
+  // The deepest dent's depth, under the time stamp: what the magenta line shows.
+  dents_.clear();
+  if (setup_.force_key) {
+    const render::Arrow* deepest = nullptr;
+    const render::DrawList list = setup_.tiles.empty() ? setup_.At(t) : setup_.AtTile(0, t);
+    for (const render::Arrow& a : list.arrows)
+      if (a.deflection > 0 && (!deepest || a.deflection > deepest->deflection)) deepest = &a;
+    if (deepest) {
+      char line[160];
+      std::snprintf(line, sizeof line, "%s dent %.2f %s", deepest->name.c_str(),
+                    deepest->deflection / setup_.metres_per_unit, setup_.length_unit.c_str());
+      dents_.push_back(line);
+    }
+  }
   if (!text_) return;
   const OverlaySpec& o = setup_.overlay;
   std::vector<render::TextItem> items;
@@ -280,6 +342,7 @@ void FrameRenderer::Draw(double t, std::int64_t frame, Image* out) {
   if (!o.title.empty()) items.push_back({o.title, render::TextAnchor::kTopCenter});
   if (o.frame) items.push_back({"frame " + std::to_string(frame), render::TextAnchor::kTopRight});
   if (!setup_.legend.empty()) items.push_back({setup_.legend, render::TextAnchor::kBottomLeft});
+  for (const std::string& line : dents_) items.push_back({line, render::TextAnchor::kTopLeft});
   text_->Draw(items, out);
 }
 
@@ -380,6 +443,133 @@ RenderSetup Prepare(const LoadedScene& scene, std::vector<PointTrack>* taken_poi
     for (double v : c->values)
       if (std::isfinite(v)) peak = std::max(peak, v);
     belt.tension_full = b.tension_full.value_or(peak);
+  }
+
+  // Force arrows: a contact's recorded point and normal force, a belt's tension at its
+  // anchors, or channels at a given point.
+  setup.length_unit = spec.units;
+  setup.metres_per_unit = spec.metres_per_unit;
+  if (spec.force_scale && !spec.forces.empty()) {
+    setup.model.force_scale = spec.force_scale->metres_per_newton;
+    setup.force_key = *spec.force_scale;
+  }
+  for (const ForceSpec& f : spec.forces) {
+    auto fail = [&](const std::string& message) -> Error {
+      return Error(spec.file.string(), f.line, message);
+    };
+    if (f.kind == ForceSpec::Kind::kBelt) {
+      std::size_t i = 0;
+      while (i < spec.belts.size() && spec.belts[i].name != f.belt) ++i;
+      if (i == spec.belts.size()) {
+        std::vector<std::string_view> names;
+        for (const BeltSpec& b : spec.belts) names.push_back(b.name);
+        throw fail("forces.belt: the scene has no belt '" + f.belt + "'" +
+                   (names.empty() ? std::string(" (it has no belts:)")
+                                  : "; " + OneOfMessage("forces.belt", f.belt, names)));
+      }
+      if (spec.belts[i].tension.empty())
+        throw fail("forces.belt: belt '" + f.belt + "' has no tension: channel to draw");
+      setup.model.belts.at(i).arrows = true;
+      continue;
+    }
+    const crashreel::Run& run = channels_of_run(f.line);
+    auto channel = [&](const std::string& name, Quantity quantity, const std::string& key,
+                       const std::string& what) -> const Channel& {
+      const Channel* c = run.FindChannel(name);
+      if (!c) {
+        std::vector<std::string_view> names;
+        for (const Channel& ch : run.channels) names.push_back(ch.name);
+        throw fail(key + ": the run has no channel '" + name + "'" + what +
+                   (names.empty() ? std::string(" (it holds no channels)")
+                                  : "; " + OneOfMessage(key, name, names)));
+      }
+      if (c->quantity != quantity)
+        throw fail(key + ": channel '" + name + "' is not a " +
+                   std::string(QuantityName(quantity)) + " (" +
+                   (c->unit_of_origin.empty() ? std::string("no unit") : c->unit_of_origin) + ")");
+      return *c;
+    };
+    auto same_time = [&](const Channel& a, const Channel& b, const std::string& key) {
+      if (a.time != b.time && (!a.time || !b.time || a.time->times != b.time->times))
+        throw fail(key + ": channels '" + a.name + "' and '" + b.name +
+                   "' have different time bases");
+    };
+    render::ForceArrow arrow;
+    arrow.push = !f.pull;
+    if (f.color) arrow.color = *f.color;
+    // The direction of components, per sample (zero where they vanish).
+    auto directions = [](const std::vector<const Channel*>& c) {
+      std::vector<Eigen::Vector3d> d;
+      std::vector<double> magnitude;
+      for (std::size_t k = 0; k < c[0]->values.size(); ++k) {
+        Eigen::Vector3d v(c[0]->values[k], c.size() == 3 ? c[1]->values[k] : 0.0,
+                          c.back()->values[k]);
+        if (!v.allFinite()) v.setZero();
+        magnitude.push_back(v.norm());
+        d.push_back(v.norm() > 0 ? Eigen::Vector3d(v.normalized()) : Eigen::Vector3d::Zero());
+      }
+      return std::pair{d, magnitude};
+    };
+    if (f.kind == ForceSpec::Kind::kContact) {
+      const std::string key = "forces.contact";
+      const std::string recorded =
+          " (crashreel simulate records a contact's point of action for contacts that touched)";
+      const Channel& force = channel(f.contact + "_force", Quantity::kForce, key, "");
+      const Channel& px = channel(f.contact + "_px", Quantity::kLength, key, recorded);
+      const Channel& pz = channel(f.contact + "_pz", Quantity::kLength, key, recorded);
+      const Channel& fx = channel(f.contact + "_fx", Quantity::kForce, key, recorded);
+      const Channel& fz = channel(f.contact + "_fz", Quantity::kForce, key, recorded);
+      for (const Channel* c : {&px, &pz, &fx, &fz}) same_time(force, *c, key);
+      arrow.name = f.contact;
+      arrow.time = force.time;
+      arrow.force = force.values;
+      arrow.at.anchor = render::Anchor::kSled;
+      for (std::size_t k = 0; k < px.values.size(); ++k)
+        arrow.points.emplace_back(px.values[k], f.y, pz.values[k]);
+      arrow.directions = directions({&fx, &fz}).first;
+      // The dent: its depth and width, when the run records them.
+      const Channel* depth = run.FindChannel(f.contact + "_deflection");
+      const Channel* chord = run.FindChannel(f.contact + "_chord");
+      if (depth && chord && depth->quantity == Quantity::kLength &&
+          chord->quantity == Quantity::kLength) {
+        same_time(force, *depth, key);
+        same_time(force, *chord, key);
+        arrow.deflection = depth->values;
+        arrow.chord = chord->values;
+      }
+    } else {
+      const std::string key = f.force.empty() ? "forces.components" : "forces.force";
+      switch (f.at.on) {
+        case BeltSpec::PathPoint::On::kSled:
+          arrow.at.anchor = render::Anchor::kSled;
+          break;
+        case BeltSpec::PathPoint::On::kGround:
+          arrow.at.anchor = render::Anchor::kGround;
+          break;
+        case BeltSpec::PathPoint::On::kSegment:
+          RequireSegment(setup.model.poses, f.at.segment, "forces.segment", spec.file, f.line);
+          arrow.at.anchor = render::Anchor::kSegment;
+          arrow.at.segment = f.at.segment;
+          break;
+      }
+      arrow.at.point = f.at.point;
+      if (!f.force.empty()) {
+        const Channel& force = channel(f.force, Quantity::kForce, key, "");
+        arrow.name = f.force;
+        arrow.time = force.time;
+        arrow.force = force.values;
+        arrow.direction = f.direction;
+      } else {
+        std::vector<const Channel*> c;
+        for (const std::string& name : f.components)
+          c.push_back(&channel(name, Quantity::kForce, key, ""));
+        for (const Channel* other : c) same_time(*c[0], *other, key);
+        arrow.name = f.components[0];
+        arrow.time = c[0]->time;
+        std::tie(arrow.directions, arrow.force) = directions(c);
+      }
+    }
+    setup.model.forces.push_back(std::move(arrow));
   }
 
   // The plot panel beside (or below) the view: the view's aspect frames the camera.

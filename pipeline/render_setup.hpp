@@ -30,6 +30,11 @@ struct RenderSetup {
   /// Which run is which when a second one is compared ("solid: A   ghost: B"); empty: none.
   std::string legend;
   OutputSpec output;
+  /// `force_scale:` when the scene draws forces: the legend's arrow is a round multiple of its
+  /// force (1, 2, 5 x 10^k times it) at least 1/16 of the view's height long.
+  std::optional<ForceScaleSpec> force_key;
+  std::string length_unit = "m";  ///< the scene's units, for the dents' depths in the overlay
+  double metres_per_unit = 1;
   /// The plot panel (`panel:`): its plots (cursor set per frame) and where the 3-D view and
   /// the panel lie in the output frame; no plots, no panel: the view is the whole frame.
   std::vector<render::Plot> panel;
@@ -60,6 +65,7 @@ class FrameRenderer {
   std::string Description() const { return renderer_->Description(); }
 
  private:
+  void DrawForceKey(double t, Image* out);
   const RenderSetup& setup_;
   std::unique_ptr<render::Renderer> renderer_;
   std::unique_ptr<render::TextOverlay> text_;
@@ -67,7 +73,14 @@ class FrameRenderer {
   Image view_;  ///< the 3-D view (or a tile) when a panel or other tiles share the frame
   std::vector<render::Plot> plots_;
   std::vector<render::PlotArea> plot_areas_;
+  std::vector<std::string> dents_;  ///< this frame's dent depths, for the overlay
 };
+
+/// The force the legend of arrows shows: the smallest 1, 2, 5 x 10^k multiple of the scale's
+/// force (in its unit) whose arrow is at least 1/16 of `view_height` pixels long.
+double ForceKeyForce(const ForceScaleSpec& key, double pixels_per_metre, double view_height);
+/// Image pixels per metre for a view `view_height` pixels high: at the target for perspective.
+double PixelsPerMetre(const render::Camera& camera, double view_height);
 
 /// The grid spacing for a scene unit and the extent to cover: a round number of scene units
 /// giving at most about 24 lines across `extent` (metres).

@@ -403,6 +403,61 @@ void DrawPlot(const Plot& plot, const PlotArea& area, Image* image, const PlotSt
   cairo_surface_destroy(surface);
 }
 
+PlotArea DrawArrowKey(double length, const std::string& label, const Eigen::Vector3f& color,
+                      double right, double bottom, Image* image, const PlotStyle& style) {
+  // Measured on a scratch surface first.
+  cairo_surface_t* scratch = cairo_image_surface_create(CAIRO_FORMAT_RGB24, 1, 1);
+  cairo_t* measure = cairo_create(scratch);
+  Font(measure, style.font);
+  const double text = TextWidth(measure, label);
+  cairo_destroy(measure);
+  cairo_surface_destroy(scratch);
+  const double pad = 0.6 * style.font, gap = 0.5 * style.font;
+  const int w = static_cast<int>(std::ceil(pad + length + gap + text + pad));
+  const int h = static_cast<int>(std::ceil(2.0 * style.font));
+  const int x0 = static_cast<int>(std::round(right)) - w;
+  const int y0 = static_cast<int>(std::round(bottom)) - h;
+  const PlotArea box{static_cast<double>(x0), static_cast<double>(y0), static_cast<double>(w),
+                     static_cast<double>(h)};
+  if (x0 < 0 || y0 < 0 || x0 + w > image->width || y0 + h > image->height) return box;
+  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
+  cairo_t* cr = cairo_create(surface);
+  SetColor(cr, style.background);
+  cairo_paint(cr);
+  const double y = 0.5 * h, x1 = pad, x2 = pad + length;
+  const double barb = 0.25 * length, c = 0.906307787, sn = 0.422618262;  // 25 degrees
+  SetColor(cr, color);
+  cairo_set_line_width(cr, 1.5 * style.line_width);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  cairo_move_to(cr, x1, y);
+  cairo_line_to(cr, x2, y);
+  cairo_move_to(cr, x2 - barb * c, y - barb * sn);
+  cairo_line_to(cr, x2, y);
+  cairo_line_to(cr, x2 - barb * c, y + barb * sn);
+  cairo_stroke(cr);
+  SetColor(cr, style.ink);
+  Font(cr, style.font);
+  Text(cr, label, x2 + gap, y + 0.35 * style.font);
+  cairo_destroy(cr);
+  cairo_surface_flush(surface);
+  const unsigned char* data = cairo_image_surface_get_data(surface);
+  const int stride = cairo_image_surface_get_stride(surface);
+  for (int yy = 0; yy < h; ++yy) {
+    const auto* row =
+        reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(yy) * stride);
+    for (int xx = 0; xx < w; ++xx) {
+      std::uint8_t* p = image->Pixel(x0 + xx, y0 + yy);
+      p[0] = static_cast<std::uint8_t>(row[xx] >> 16);
+      p[1] = static_cast<std::uint8_t>(row[xx] >> 8);
+      p[2] = static_cast<std::uint8_t>(row[xx]);
+      p[3] = 255;
+    }
+  }
+  cairo_surface_destroy(surface);
+  return box;
+}
+
 std::string PlotDocument(const std::vector<Plot>& plots, double width, double height,
                          PlotFormat format, const PlotStyle& style) {
   CRASHREEL_ASSERT(!plots.empty() && width > 0 && height > 0);

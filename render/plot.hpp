@@ -87,6 +87,12 @@ void DrawPlot(const Plot& plot, const PlotArea& area, Image* image, const PlotSt
 /// `area` split into `n` plots stacked from top to bottom with `gap` between them.
 std::vector<PlotArea> StackAreas(const PlotArea& area, int n, double gap);
 
+/// The legend of force arrows: a horizontal arrow `length` pixels long in `color` (its head a
+/// quarter of it, as the view draws arrows) and `label` after it ("1000 lbf"), in an opaque
+/// box of the background colour whose bottom-right corner is (right, bottom). Returns the box.
+PlotArea DrawArrowKey(double length, const std::string& label, const Eigen::Vector3f& color,
+                      double right, double bottom, Image* image, const PlotStyle& style = {});
+
 enum class PlotFormat { kPng, kSvg, kPdf };
 /// The plots stacked in one document of width x height (pixels for PNG, points for SVG and
 /// PDF), as the file's bytes.

@@ -96,6 +96,10 @@ DrawList BuildDrawList(const Model& model, double t, Frame frame, const Camera& 
   for (const Trace& trace : model.traces)
     for (Polyline& line : TracePolylines(model, trace, t, frame))
       list.polylines.push_back(std::move(line));
+  for (const ForceArrow& force : model.forces)
+    if (auto arrow = ForceArrowAt(model, force, t, frame)) list.arrows.push_back(*arrow);
+  for (const Belt& belt : model.belts)
+    for (const Arrow& arrow : BeltArrows(model, belt, t, frame)) list.arrows.push_back(arrow);
   for (const Belt& belt : model.belts) {
     Band band = BeltBand(model, belt, t, frame);
     if (band.positions.size() < 4) continue;
@@ -115,6 +119,130 @@ DrawList BuildDrawList(const Model& model, double t, Frame frame, const Camera& 
     list.polylines.push_back(std::move(outline));
   }
   return list;
+}
+
+namespace {
+
+// The samples about t: i and the weight w of sample i + 1; nothing outside the samples.
+std::optional<std::pair<std::size_t, double>> Bracket(const TimeBase* time, double t) {
+  if (!time || time->times.empty()) return std::nullopt;
+  const std::vector<double>& times = time->times;
+  if (t < times.front() || t > times.back()) return std::nullopt;
+  if (times.size() == 1) return std::pair<std::size_t, double>{0, 0.0};
+  const auto it = std::upper_bound(times.begin(), times.end(), t);
+  const std::size_t k =
+      it == times.end() ? times.size() - 1 : static_cast<std::size_t>(it - times.begin());
+  const double span = times[k] - times[k - 1];
+  return std::pair<std::size_t, double>{k - 1, span > 0 ? (t - times[k - 1]) / span : 1.0};
+}
+
+Pose AnchorPose(const Model& model, const BeltPoint& at, const Eigen::Vector3d& point, double t,
+                Frame frame) {
+  Body body;
+  body.anchor = at.anchor;
+  body.segment = at.segment;
+  body.offset.p = point;
+  return model.BodyPose(body, t, frame);
+}
+
+}  // namespace
+
+std::optional<Arrow> ForceArrowAt(const Model& model, const ForceArrow& f, double t, Frame frame) {
+  if (!(model.force_scale > 0)) return std::nullopt;
+  const auto bracket = Bracket(f.time.get(), t);
+  if (!bracket || f.force.size() != f.time->times.size()) return std::nullopt;
+  const auto [i, w] = *bracket;
+  const std::size_t j = std::min(i + 1, f.force.size() - 1);
+  const double a = f.force[i], b = f.force[j];
+  const double force = (1 - w) * a + w * b;
+  if (!std::isfinite(force) || !(force > 0)) return std::nullopt;
+  // A sample without force has no point or direction worth blending.
+  auto blend = [&](const std::vector<Eigen::Vector3d>& v) -> Eigen::Vector3d {
+    if (!(a > 0)) return v[j];
+    if (!(b > 0)) return v[i];
+    return (1 - w) * v[i] + w * v[j];
+  };
+  const bool sampled_points = f.points.size() == f.force.size();
+  const bool sampled_directions = f.directions.size() == f.force.size();
+  const Eigen::Vector3d point = sampled_points ? blend(f.points) : f.at.point;
+  Eigen::Vector3d direction = sampled_directions ? blend(f.directions) : f.direction;
+  if (!(direction.norm() > 1e-12) || !direction.allFinite() || !point.allFinite())
+    return std::nullopt;
+  direction.normalize();
+  const Pose at = AnchorPose(model, f.at, point, t, frame);
+  const Eigen::Vector3d d = at.q * direction * (force * model.force_scale);
+  Arrow arrow;
+  arrow.force = force;
+  arrow.color = f.color;
+  arrow.name = f.name;
+  arrow.tail = (f.push ? at.p - d : at.p).cast<float>();
+  arrow.tip = (f.push ? at.p : at.p + d).cast<float>();
+  if (f.deflection.size() == f.force.size() && f.chord.size() == f.force.size()) {
+    const double depth = (1 - w) * f.deflection[i] + w * f.deflection[j];
+    const double half = 0.5 * ((1 - w) * f.chord[i] + w * f.chord[j]);
+    // The surface's direction in the x-z plane of the point's frame, square to the force.
+    Eigen::Vector3d along = direction.cross(Eigen::Vector3d::UnitY());
+    if (depth > 0 && half > 0 && std::isfinite(depth + half) && along.norm() > 1e-9) {
+      along = at.q * along.normalized();
+      const Eigen::Vector3d n = at.q * direction;  // out of the surface, onto the segment
+      const Eigen::Vector3d face = at.p + depth * n;
+      arrow.deflection = depth;
+      constexpr int kSteps = 16;
+      for (int k = -2 * kSteps; k <= 2 * kSteps; ++k) {
+        const double s = half * k / kSteps;
+        const double in = std::abs(s) < half ? depth * (1 - (s / half) * (s / half)) : 0.0;
+        arrow.dent.push_back((face + s * along - in * n).cast<float>());
+      }
+    }
+  }
+  return arrow;
+}
+
+std::vector<Arrow> BeltArrows(const Model& model, const Belt& belt, double t, Frame frame) {
+  std::vector<Arrow> out;
+  const std::size_t n = belt.path.size();
+  if (!belt.arrows || !(model.force_scale > 0) || n < 2 || !belt.tension_time) return out;
+  ForceArrow f;
+  f.time = belt.tension_time;
+  f.force = belt.tension;
+  f.push = false;
+  for (const std::size_t end : {std::size_t{0}, n - 1}) {
+    const BeltPoint& anchor = belt.path[end];
+    if (anchor.anchor == Anchor::kSegment) continue;  // the webbing's end on the body
+    const BeltPoint& next = belt.path[end == 0 ? 1 : n - 2];
+    const Eigen::Vector3d from = AnchorPose(model, anchor, anchor.point, t, frame).p;
+    const Eigen::Vector3d to = AnchorPose(model, next, next.point, t, frame).p;
+    if (!((to - from).norm() > 1e-12)) continue;
+    // The direction in the frame the camera rides, the point fixed there at this instant.
+    f.at.anchor = frame == Frame::kGround ? Anchor::kGround : Anchor::kSled;
+    f.at.point = from;
+    f.direction = (to - from).normalized();
+    if (auto a = ForceArrowAt(model, f, t, frame)) out.push_back(*a);
+  }
+  return out;
+}
+
+std::vector<Polyline> ArrowLines(const Arrow& arrow, const Camera& camera) {
+  const Eigen::Vector3f shaft = arrow.tip - arrow.tail;
+  const float length = shaft.norm();
+  if (!(length > 0)) return {};
+  const Eigen::Vector3f along = shaft / length;
+  const Eigen::Vector3f sight = (camera.target - camera.eye).normalized().cast<float>();
+  Eigen::Vector3f side = along.cross(sight);
+  Polyline line;
+  line.color = arrow.color;
+  line.width = arrow.width;
+  line.points = {arrow.tail, arrow.tip};
+  std::vector<Polyline> out{line};
+  if (side.norm() < 1e-4f) return out;  // along the line of sight
+  side.normalize();
+  constexpr float kCos = 0.906307787f, kSin = 0.422618262f;  // 25 degrees
+  const float barb = 0.25f * length;
+  Polyline head = line;
+  head.points = {arrow.tip - barb * (kCos * along + kSin * side), arrow.tip,
+                 arrow.tip - barb * (kCos * along - kSin * side)};
+  out.push_back(head);
+  return out;
 }
 
 Eigen::Vector3f BeltColor(const Belt& belt, double t) {

@@ -75,6 +75,29 @@ struct Belt {
   std::shared_ptr<const TimeBase> tension_time;  ///< empty: no tension colouring
   std::vector<double> tension;                   ///< N, at tension_time
   double tension_full = 0;                       ///< N: the tension drawn full red
+  /// Arrows of the tension at the path's end anchors, each pulling its anchor along the
+  /// webbing (towards its neighbour on the path); needs a tension channel.
+  bool arrows = false;
+};
+
+/// A force drawn as an arrow (`forces:`): a magnitude over time along a direction, at a point
+/// of action. A push (a contact's force on the occupant) ends at the point, a pull (a belt's
+/// on its anchor) starts there; its length is the force times Model::force_scale.
+struct ForceArrow {
+  std::string name;
+  std::shared_ptr<const TimeBase> time;
+  std::vector<double> force;  ///< N at `time`; zero, negative or not finite: no arrow then
+  BeltPoint at;               ///< the point of action, fixed in its anchor's frame
+  /// Per sample of `time` instead of at.point (a simulated contact's point of action, with
+  /// at.anchor kSled: the sled frame); empty: at.point.
+  std::vector<Eigen::Vector3d> points;
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitX();  ///< unit, in at's anchor frame
+  std::vector<Eigen::Vector3d> directions;  ///< per sample instead (unit, at's anchor frame)
+  bool push = true;                         ///< the arrow ends at the point; false: it starts there
+  Eigen::Vector3f color{0.93f, 0.42f, 0.0f};
+  /// A contact's penetration depth and dent width (its ellipse's chord at the undeformed
+  /// face) per sample, m: the struck surface is drawn dented (Arrow::dent); empty: no dent.
+  std::vector<double> deflection, chord;
 };
 
 /// Bodies plus the motion that drives them. Occupant poses are in the sled frame; the sled
@@ -89,6 +112,8 @@ struct Model {
   std::vector<Belt> belts;
   /// Other runs' occupant poses (sled frame), for bodies with Body::run > 0 (`compare:`).
   std::vector<PoseTrack> compared;
+  std::vector<ForceArrow> forces;
+  double force_scale = 0;  ///< arrow length per force, m/N; 0: no arrows
 
   /// X_FrameGeometry of a body at time t (seconds).
   Pose BodyPose(const Body& body, double t, Frame frame) const;
@@ -127,9 +152,30 @@ struct Band {
   Eigen::Vector3f color;
 };
 
+/// The colour a contact's dent is drawn in (Arrow::dent): magenta, apart from the arrows'
+/// orange, the belts' blue to red and the occupant's colours.
+inline const Eigen::Vector3f kDentColor{0.78f, 0.05f, 0.62f};
+
+/// A force as drawn: from `tail` to `tip` in the frame the camera rides (metres), over
+/// everything (analysis marks are never hidden inside the body they load).
+struct Arrow {
+  Eigen::Vector3f tail, tip;
+  Eigen::Vector3f color;
+  double force = 0;  ///< N: |tip - tail| is force times the model's force_scale
+  float width = 3;   ///< pixels at 720p
+  std::string name;  ///< the force's (ForceArrow::name)
+  /// The struck surface as the contact law deformed it, in the plane of the force and the
+  /// sled's x-z plane: the undeformed face (square to the force, `deflection` beyond the point)
+  /// for a chord's width either side, and between, a parabola through the chord's ends and the
+  /// point; drawn over everything. Empty: no dent.
+  double deflection = 0;  ///< m
+  std::vector<Eigen::Vector3f> dent;
+};
+
 struct DrawList {
   std::vector<DrawItem> items;
   std::vector<Polyline> polylines;
+  std::vector<Arrow> arrows;
   std::vector<Band> bands;  ///< drawn in shaded mode; the other modes get their outlines
   Camera camera;
   Style style;
@@ -150,6 +196,19 @@ std::vector<Polyline> TracePolylines(const Model& model, const Trace& trace, dou
 Band BeltBand(const Model& model, const Belt& belt, double t, Frame frame);
 /// The belt's colour at time t: `color` blended towards red by tension / tension_full.
 Eigen::Vector3f BeltColor(const Belt& belt, double t);
+
+/// A force's arrow at time t in `frame`: its magnitude, point and direction interpolated
+/// linearly between the samples about t (a point or direction of a sample without force is not
+/// blended in: a contact's point is recorded only while it touches); nothing without a
+/// positive force, outside the samples or without a scale.
+std::optional<Arrow> ForceArrowAt(const Model& model, const ForceArrow& force, double t,
+                                  Frame frame);
+/// A belt's tension arrows at time t (BeltArrows: at its end anchors, along the webbing).
+std::vector<Arrow> BeltArrows(const Model& model, const Belt& belt, double t, Frame frame);
+/// The lines that draw an arrow for a camera: the shaft and a head of two barbs a quarter of
+/// its length at 25 degrees to it, in the plane of the shaft and the image's normal (the head
+/// faces the camera; an arrow along the line of sight shows as its shaft).
+std::vector<Polyline> ArrowLines(const Arrow& arrow, const Camera& camera);
 
 /// Points that bound every (non-decoration) body over `range`: each mesh's outermost vertices
 /// in 98 directions, placed at up to `samples` instants (evenly spread, plus the tracks' own

@@ -390,9 +390,15 @@ void Renderer::Draw(const DrawList& list, Image* out) {
     glUniform1i(m.s_face_viewer, 0);
   };
 
-  // Polylines (traces) over the surfaces, depth-tested, in their own width.
-  auto draw_polylines = [&]() {
-    if (list.polylines.empty()) return;
+  // Polylines (traces) over the surfaces, depth-tested, in their own width; arrows (forces)
+  // over everything.
+  std::vector<Polyline> arrow_lines;
+  for (const Arrow& arrow : list.arrows) {
+    for (Polyline& line : ArrowLines(arrow, list.camera)) arrow_lines.push_back(std::move(line));
+    if (arrow.dent.size() >= 2) arrow_lines.push_back({arrow.dent, kDentColor, 2.5f});
+  }
+  auto draw_polylines = [&](const std::vector<Polyline>& polylines) {
+    if (polylines.empty()) return;
     glUseProgram(m.line_program);
     if (m.options.antialias) {
       glEnable(GL_LINE_SMOOTH);
@@ -405,7 +411,7 @@ void Renderer::Draw(const DrawList& list, Image* out) {
     glBindVertexArray(m.poly_vao);
     glBindBuffer(GL_ARRAY_BUFFER, m.poly_vbo);
     const float scale = static_cast<float>(h) / 720.0f;
-    for (const Polyline& line : list.polylines) {
+    for (const Polyline& line : polylines) {
       if (line.points.size() < 2) continue;
       glBufferData(GL_ARRAY_BUFFER,
                    static_cast<GLsizeiptr>(line.points.size() * sizeof(Eigen::Vector3f)),
@@ -446,7 +452,14 @@ void Renderer::Draw(const DrawList& list, Image* out) {
         draw_lines(true);
         break;
     }
-  if (stages != DrawStages::kClearAndCopy) draw_polylines();
+  if (stages != DrawStages::kClearAndCopy) {
+    draw_polylines(list.polylines);
+    if (!arrow_lines.empty()) {
+      glDisable(GL_DEPTH_TEST);
+      draw_polylines(arrow_lines);
+      glEnable(GL_DEPTH_TEST);
+    }
+  }
   glBindVertexArray(0);
   glDisable(GL_RASTERIZER_DISCARD);
   glFinish();  // OSMesa copies the frame into `out` here

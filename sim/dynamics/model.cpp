@@ -583,6 +583,7 @@ void OccupantModel::Evaluate(double t, const VectorQ& q, const VectorQ& qd, Eval
   out->contact_vector.assign(env.contacts.size(), Vector2d::Zero());
   out->contact_sled_point.assign(env.contacts.size(), Vector2d::Zero());
   out->contact_normal.assign(env.contacts.size(), Vector2d::Zero());
+  out->contact_chord.assign(env.contacts.size(), 0.0);
   out->belt_force.assign(env.belts.size(), 0.0);
   out->belt_elongation.assign(env.belts.size(), 0.0);
   if (options_.contacts) {
@@ -630,6 +631,17 @@ void OccupantModel::Evaluate(double t, const VectorQ& q, const VectorQ& qd, Eval
       out->contact_vector[c] = force;
       out->contact_sled_point[c] = touch.point;
       out->contact_normal[c] = touch.push;
+      {
+        // The line through point + depth push, along the surface (square to the push), in the
+        // ellipse's axes: (u + s v) with (x/a)^2 + (z/c)^2 = 1, a quadratic in s.
+        const Vector2d u = r_el.transpose() * (touch.point + touch.depth * touch.push - centre);
+        const Vector2d v = r_el.transpose() * Vector2d(-touch.push.y(), touch.push.x());
+        const double qa = v.x() * v.x() / (el.a * el.a) + v.y() * v.y() / (el.c * el.c);
+        const double qb = 2 * (u.x() * v.x() / (el.a * el.a) + u.y() * v.y() / (el.c * el.c));
+        const double qc = u.x() * u.x() / (el.a * el.a) + u.y() * u.y() / (el.c * el.c) - 1;
+        const double disc = qb * qb - 4 * qa * qc;
+        out->contact_chord[c] = disc > 0 && qa > 0 ? std::sqrt(disc) / qa : 0.0;
+      }
       out->contact_friction[c] = ft;
       out->contact_rate[c] = rate;
     }

@@ -234,6 +234,10 @@ struct Evaluation {
   /// ellipse's boundary point, SolidTouch::point) and the direction of the normal force on the
   /// segment (SolidTouch::push, unit); zero while apart.
   std::vector<Eigen::Vector2d> contact_sled_point, contact_normal;
+  /// Each surface contact's chord: the length of the line square to the push at the depth's
+  /// far end (the undeformed face there) that lies inside the ellipse, m; the width of the dent
+  /// the ellipse makes. Zero while apart.
+  std::vector<double> contact_chord;
   std::vector<double> belt_force, belt_elongation;
   SpineLoads spine;                              ///< the lumbar column (when the occupant has one)
   double time = 0;                               ///< s

@@ -690,6 +690,8 @@ RunResult Simulate(const SimulationConfig& config, const std::function<void(doub
         [i](const Evaluation& e, const Vector2d&) {
           return e.contact_force[i] * e.contact_normal[i].y();
         });
+    add(base + "_chord", Quantity::kLength, "width of the dent: the ellipse's chord at the face",
+        [i](const Evaluation& e, const Vector2d&) { return e.contact_chord[i]; });
   }
   for (std::size_t i = 0; i < env.sphere_contacts.size(); ++i) {
     add(env.sphere_contacts[i].name + "_force", Quantity::kForce, "normal force",
@@ -783,14 +785,14 @@ RunResult Simulate(const SimulationConfig& config, const std::function<void(doub
   }
   r.energy_error = r.peak_kinetic_energy > 0 ? max_residual / r.peak_kinetic_energy : 0;
   r.channel_time = TimeBase::Of(std::move(channel_times));
-  // A contact that never touched has no point of action: its four channels are left out.
+  // A contact that never touched has no point of action: its five channels are left out.
   std::vector<bool> keep(signals.size(), true);
   for (const Where& w : where) {
     bool touched = false;
     for (double f : signals[w.first + 2].channel.values) touched = touched || f != 0;
     for (double f : signals[w.first + 3].channel.values) touched = touched || f != 0;
     if (!touched)
-      for (std::size_t k = 0; k < 4; ++k) keep[w.first + k] = false;
+      for (std::size_t k = 0; k < 5; ++k) keep[w.first + k] = false;
   }
   for (std::size_t k = 0; k < signals.size(); ++k) {
     if (!keep[k]) continue;

@@ -272,6 +272,54 @@ DocValue SceneBelts(const dynamics::SimulationConfig& config, const crashreel::R
   return belts;
 }
 
+// The forces the run's scene.yaml draws as arrows: the occupant's contacts with the structure
+// ahead that touched (at the points the law used) and the belts' tensions at their anchors;
+// the scale a 1, 2, 5 x 10^k number of lbf per inch that draws the largest of them 6-15 in long.
+void SceneForces(const dynamics::SimulationConfig& config, const crashreel::Run& run,
+                 DocValue* scene) {
+  const dynamics::Environment env = dynamics::BuildEnvironment(config, config.occupant);
+  DocValue forces = DocValue::Array();
+  double peak = 0;
+  auto peak_of = [&](const std::string& channel) {
+    if (const Channel* c = run.FindChannel(channel))
+      for (double v : c->values)
+        if (std::isfinite(v)) peak = std::max(peak, v);
+  };
+  for (const dynamics::PlaneContact& pc : env.contacts) {
+    const std::string& surface = env.surfaces[static_cast<std::size_t>(pc.surface)].name;
+    if (!dynamics::IsStructureAhead(surface)) continue;
+    const dynamics::SegmentData& seg = config.occupant.at(static_cast<std::size_t>(pc.segment));
+    const std::string base =
+        surface + "_" + seg.name + "_" + seg.ellipses.at(static_cast<std::size_t>(pc.ellipse)).name;
+    if (!run.FindChannel(base + "_px")) continue;  // it never touched
+    bool listed = false;
+    for (const DocValue& f : forces.Items())
+      if (const DocValue* c = f.Find("contact"); c && c->AsString() == base) listed = true;
+    if (listed) continue;
+    DocValue force = DocValue::Object().Set("contact", base);
+    const SegmentTrack* track = run.poses.Find(seg.name);
+    if (track && !track->poses.empty() && std::abs(track->poses[0].p.y()) > 1e-9)
+      force.Set("y", Sig(track->poses[0].p.y() / kInch));
+    forces.Add(force);
+    peak_of(base + "_force");
+  }
+  for (const dynamics::Belt& b : env.belts) {
+    const std::string channel = b.name == "lap_belt" ? "lap_belt" : "torso_strap";
+    if (!run.FindChannel(channel)) continue;
+    forces.Add(DocValue::Object().Set("belt", b.name));
+    peak_of(channel);
+  }
+  if (forces.Items().empty() || !(peak > 0)) return;
+  const double peak_lb = peak / kPoundForce;
+  double scale = 1;  // lbf per in
+  for (int decade = 0; decade <= 6 && peak_lb / scale > 15; ++decade)
+    for (double m : {1.0, 2.0, 5.0})
+      if (peak_lb / scale > 15) scale = m * std::pow(10.0, decade);
+  char text[64];
+  std::snprintf(text, sizeof text, "%g lbf per in", scale);
+  scene->Set("force_scale", std::string(text)).Set("forces", forces);
+}
+
 dynamics::RunResult WriteRun(const dynamics::SimulationConfig& config, const std::string& title,
                              const std::string& source, const std::filesystem::path& dir,
                              const std::filesystem::path& assets, bool progress,
@@ -432,6 +480,7 @@ dynamics::RunResult WriteRun(const dynamics::SimulationConfig& config, const std
                                 .Set("color", "#d0201c")
                                 .Set("width", 2)}));
   if (DocValue belts = SceneBelts(config, run); !belts.Items().empty()) scene.Set("belts", belts);
+  SceneForces(config, run, &scene);
   // A panel of the head acceleration (HIC window shaded), the lumbar load and the lap belt
   // beside the view, a cursor at each frame's time.
   DocValue plots = DocValue::Array({"head_ar", "lumbar_compression"});

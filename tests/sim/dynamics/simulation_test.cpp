@@ -245,7 +245,8 @@ TEST(Simulation, SeedBulkheadCaseStrikesTheBulkhead) {
 // bulkhead_head_skull_px, _pz, _fx, _fz): at every pose sample in contact the point lies on
 // the skull's contact ellipse (from the written pose), where the ellipse's outward normal is
 // opposite to the force, its depth behind the bulkhead face is the recorded deflection, and the
-// force is the face's normal (aft) times the recorded normal force.
+// force is the face's normal (aft) times the recorded normal force; the recorded chord is the
+// width of the ellipse's part behind the face.
 TEST(Simulation, ContactPointAndDirectionAreTheLaws) {
   SimulationConfig c;
   c.sled.pulse = Pulse::Triangle(16.9 * kStandardGravity, 0.080, 0.160);
@@ -261,7 +262,8 @@ TEST(Simulation, ContactPointAndDirectionAreTheLaws) {
   const Channel *force = r.Find(base + "_force"), *depth = r.Find(base + "_deflection");
   const Channel *px = r.Find(base + "_px"), *pz = r.Find(base + "_pz");
   const Channel *fx = r.Find(base + "_fx"), *fz = r.Find(base + "_fz");
-  ASSERT_TRUE(force && depth && px && pz && fx && fz);
+  const Channel* chord = r.Find(base + "_chord");
+  ASSERT_TRUE(force && depth && px && pz && fx && fz && chord);
   EXPECT_EQ(px->quantity, Quantity::kLength);
   EXPECT_EQ(fx->quantity, Quantity::kForce);
   // Contacts that never touched carry no point (the bulkhead's arms: none of them reach it).
@@ -297,6 +299,16 @@ TEST(Simulation, ContactPointAndDirectionAreTheLaws) {
     EXPECT_NEAR((outward + f.normalized()).norm(), 0, 1e-6) << r.pose_times[k];
     EXPECT_NEAR((f.normalized() - Eigen::Vector2d(-1, 0)).norm(), 0, 1e-9) << r.pose_times[k];
     EXPECT_NEAR(p.x() - c.row_pitch, depth->values[j], 1e-9) << r.pose_times[k];
+    // The dent's width: the extent along the face (z) of the ellipse's part behind the face
+    // plane x = row pitch, from 20000 points of its boundary.
+    double lo = 1e9, hi = -1e9;
+    for (int s = 0; s < 20000; ++s) {
+      const double u = 2 * 3.14159265358979323846 * s / 20000;
+      const Eigen::Vector2d q =
+          centre + axes * Eigen::Vector2d(skull.a * std::cos(u), skull.c * std::sin(u));
+      if (q.x() >= c.row_pitch) lo = std::min(lo, q.y()), hi = std::max(hi, q.y());
+    }
+    EXPECT_NEAR(chord->values[j], hi - lo, 1e-4) << r.pose_times[k];
   }
   std::printf("%d pose samples in contact checked\n", checked);
   EXPECT_GT(checked, 5);
