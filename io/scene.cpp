@@ -466,25 +466,28 @@ SceneSpec LoadScene(const std::filesystem::path& path) {
           CompareSpec c;
           c.line = Reader::Line(value);
           bool have_run = false;
-          r.ForEach(value, "compare", {"run", "style", "alpha", "color", "label", "label_main"},
-                    [&](const std::string& k, const YAML::Node& v) {
-                      if (k == "run") {
-                        c.run = ParseRunSource(r, v, "compare.run");
-                        have_run = true;
-                      } else if (k == "style") {
-                        r.Choice<bool>(v, "compare.style", {{"ghost", true}});
-                      } else if (k == "alpha") {
-                        c.alpha = r.Within(v, "compare.alpha", 0.05, 0.95);
-                      } else if (k == "color") {
-                        c.color = r.Color(v, "compare.color");
-                      } else if (k == "label") {
-                        c.label = r.String(v, "compare.label");
-                      } else {
-                        c.label_main = r.String(v, "compare.label_main");
-                      }
-                    });
+          r.ForEach(
+              value, "compare", {"run", "style", "alpha", "color", "label", "label_main"},
+              [&](const std::string& k, const YAML::Node& v) {
+                if (k == "run") {
+                  c.run = ParseRunSource(r, v, "compare.run");
+                  have_run = true;
+                } else if (k == "style") {
+                  c.tiles = r.Choice<bool>(v, "compare.style", {{"ghost", false}, {"tiles", true}});
+                } else if (k == "alpha") {
+                  c.alpha = r.Within(v, "compare.alpha", 0.05, 0.95);
+                } else if (k == "color") {
+                  c.color = r.Color(v, "compare.color");
+                } else if (k == "label") {
+                  c.label = r.String(v, "compare.label");
+                } else {
+                  c.label_main = r.String(v, "compare.label_main");
+                }
+              });
           if (!have_run)
             r.Fail(value, "compare needs run: (the run file or folder to draw as a ghost)");
+          if (c.tiles && c.line > 0 && r.root()["tiles"].IsDefined())
+            r.Fail(value, "compare.style tiles makes its own two tiles: not with tiles:");
           scene.compare = c;
         } else if (key == "force_scale") {
           scene.force_scale = ParseForceScale(r, value);

@@ -268,6 +268,9 @@ struct PanelSpec {
 /// label_main }`): its occupant, with this scene's geometry, as a translucent ghost.
 struct CompareSpec {
   RunSourceSpec run;
+  /// `style: tiles`: the second run opaque in a tile of its own beside this one (1x2), both
+  /// with the same camera and framing, each labelled; `ghost` (default): a translucent ghost.
+  bool tiles = false;
   double alpha = 0.35;
   std::optional<Eigen::Vector3f> color;  ///< default: each segment's own colour
   std::string label;       ///< what the overlay calls the ghost (default: the run's name)

@@ -1,6 +1,7 @@
 #include "pipeline/render_setup.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 
@@ -174,8 +175,8 @@ render::DrawList RenderSetup::At(double t) const {
 
 render::DrawList RenderSetup::AtTile(std::size_t i, double t) const {
   const Tile& tile = tiles.at(i);
-  return render::BuildDrawList(model, t, frame, Followed(tile.camera.front().At(t), follow, t),
-                               tile.style);
+  return render::BuildDrawList(tile.model ? *tile.model : model, t, frame,
+                               Followed(tile.camera.front().At(t), follow, t), tile.style);
 }
 
 FrameRenderer::FrameRenderer(const RenderSetup& setup)
@@ -242,10 +243,11 @@ void FrameRenderer::DrawForceKey(double t, Image* out) {
   style.line_width = 1.5 * std::max(1.0, setup_.output.height / 720.0);
   style.background = setup_.style.background;
   const double margin = std::round(0.02 * setup_.output.height);
-  const render::PlotArea& view = setup_.view_area;
-  // Bottom right of the view, above a tile's label when tiled.
-  const double bottom = view.y + view.height - margin - (tiled ? 2.2 * style.font : 0);
-  render::DrawArrowKey(length, label, render::ForceArrow().color, view.x + view.width - margin,
+  // Bottom right of the view, or of the first tile above its label (the key is that tile's).
+  const double above_label =
+      tile_text_ ? 1.5 * tile_text_->PixelSize() + 1.5 * tile_text_->Margin() : 0.0;
+  const double bottom = area.y + area.height - margin - above_label;
+  render::DrawArrowKey(length, label, render::ForceArrow().color, area.x + area.width - margin,
                        bottom, out, style);
 }
 
@@ -370,6 +372,7 @@ RenderSetup Prepare(const LoadedScene& scene, std::vector<PointTrack>* taken_poi
                 "overlay.time_format: " + *problem);
   setup.model = scene.model;
   if (taken_points) setup.model.points = std::move(*taken_points);
+  std::array<std::string, 2> compare_labels;
   setup.meshes = scene.meshes;
   if (const auto& c = spec.compare) {
     // A run is named by its folder (poses.csv of a run folder) or its file's stem.
@@ -379,8 +382,9 @@ RenderSetup Prepare(const LoadedScene& scene, std::vector<PointTrack>* taken_poi
         return (a.filename().empty() ? a.parent_path().filename() : a.filename()).string();
       return (a.stem() == "poses" ? a.parent_path().filename() : a.stem()).string();
     };
-    setup.legend = "solid: " + (c->label_main.empty() ? name(spec.poses.file) : c->label_main) +
-                   "   ghost: " + (c->label.empty() ? name(c->run.file) : c->label);
+    compare_labels = {c->label_main.empty() ? name(spec.poses.file) : c->label_main,
+                      c->label.empty() ? name(c->run.file) : c->label};
+    if (!c->tiles) setup.legend = "solid: " + compare_labels[0] + "   ghost: " + compare_labels[1];
   }
   setup.frame = scene.frame();
   setup.style = scene.style();
@@ -735,6 +739,43 @@ RenderSetup Prepare(const LoadedScene& scene, std::vector<PointTrack>* taken_poi
       double far = 1e300;
       for (const auto& corner : render::Corners(b)) far = std::min(far, to_eye.dot(corner));
       add(BackdropGrid(b, far * to_eye, across, setup.grid_spacing), "backdrop grid");
+    }
+  }
+  // Compare in tiles: this run on the left, the other on the right, the scene's camera fitted
+  // to both runs' framing in each (identical framing), labelled, sharing the time stamp. The
+  // traces, belts and forces are this run's: drawn in its tile only.
+  if (spec.compare && spec.compare->tiles) {
+    const int tw = static_cast<int>(setup.view_area.width) / 2;
+    const int th = static_cast<int>(setup.view_area.height);
+    if (tw < 16 || th < 16)
+      throw Error(spec.file.string(), spec.compare->line,
+                  "compare: a " + std::to_string(static_cast<int>(setup.view_area.width)) + "x" +
+                      std::to_string(th) + " view is too small for two tiles");
+    auto own = std::make_shared<render::Model>(setup.model);
+    auto other = std::make_shared<render::Model>(setup.model);
+    auto of_run = [](render::Model* m, bool compared) {
+      std::vector<render::Body> kept;
+      for (const render::Body& b : m->bodies) {
+        const bool occupant = b.anchor == render::Anchor::kSegment;
+        if (!occupant || (b.run > 0) == compared) kept.push_back(b);
+      }
+      m->bodies = std::move(kept);
+    };
+    of_run(own.get(), false);
+    of_run(other.get(), true);
+    other->traces.clear();
+    other->belts.clear();
+    other->forces.clear();
+    for (int i = 0; i < 2; ++i) {
+      RenderSetup::Tile tile;
+      tile.area = {setup.view_area.x + i * tw, setup.view_area.y, static_cast<double>(tw),
+                   static_cast<double>(th)};
+      tile.camera.emplace_back(keys, render::Lens{spec.camera.perspective, spec.camera.fov_deg},
+                               framing, static_cast<double>(tw) / th);
+      tile.style = setup.style;
+      tile.label = compare_labels[static_cast<std::size_t>(i)];
+      tile.model = i == 0 ? own : other;
+      setup.tiles.push_back(std::move(tile));
     }
   }
   return setup;

@@ -47,6 +47,9 @@ struct RenderSetup {
     std::vector<render::CameraPath> camera;  ///< exactly one
     render::Style style;
     std::string label;
+    /// What the tile draws when not the setup's model (`compare: { style: tiles }`: one run
+    /// each); empty: `model`.
+    std::shared_ptr<const render::Model> model;
   };
   std::vector<Tile> tiles;
 

@@ -318,7 +318,7 @@ LoadedScene LoadSceneFiles(SceneSpec spec_in) {
       }
       ghost.name += " (compared)";
       ghost.run = model.compared.size();
-      ghost.alpha = static_cast<float>(c.alpha);
+      ghost.alpha = c.tiles ? 1.0f : static_cast<float>(c.alpha);  // tiles: in a view of its own
       if (c.color) ghost.color = *c.color;
       model.bodies.push_back(ghost);
       ++ghosts;
