@@ -366,38 +366,46 @@ StudySpec ParseStudy(const std::string& text, const fs::path& file,
     for (const auto& item : *plots) {
       StudyPlot plot;
       plot.line = YamlReader::Line(item);
-      r.ForEach(
-          item, "a plot", {"x", "y", "title"}, [&](const std::string& k, const YAML::Node& n) {
-            if (k == "title") plot.title = r.String(n, "plot title");
-            if (k == "x") {
-              plot.x = r.String(n, "plot x");
-              if (!IsOneOf(plot.x, paths)) {
-                std::string message = "plot x '" + plot.x + "' is not a key path the study varies";
-                if (const auto near = NearestWord(plot.x, paths))
-                  message += " (did you mean '" + *near + "'?)";
-                r.Fail(n, message + " (it varies " + YamlReader::Join(paths) + ")");
-              }
-            }
-            if (k == "y") {
-              if (n.IsScalar()) {
-                plot.y.push_back(figure(n, "plot y"));
-              } else {
-                if (!n.IsSequence() || n.size() < 1 || n.size() > 4)
-                  r.Fail(n,
-                         "plot y must be a figure or a list of up to four (panels on "
-                         "one x axis)");
-                for (const auto& f : n) plot.y.push_back(figure(f, "plot y"));
-              }
-            }
-          });
+      r.ForEach(item, "a plot", {"x", "y", "right", "title"},
+                [&](const std::string& k, const YAML::Node& n) {
+                  if (k == "title") plot.title = r.String(n, "plot title");
+                  if (k == "right") plot.right = figure(n, "plot right");
+                  if (k == "x") {
+                    plot.x = r.String(n, "plot x");
+                    if (!IsOneOf(plot.x, paths)) {
+                      std::string message =
+                          "plot x '" + plot.x + "' is not a key path the study varies";
+                      if (const auto near = NearestWord(plot.x, paths))
+                        message += " (did you mean '" + *near + "'?)";
+                      r.Fail(n, message + " (it varies " + YamlReader::Join(paths) + ")");
+                    }
+                  }
+                  if (k == "y") {
+                    if (n.IsScalar()) {
+                      plot.y.push_back(figure(n, "plot y"));
+                    } else {
+                      if (!n.IsSequence() || n.size() < 1 || n.size() > 4)
+                        r.Fail(n,
+                               "plot y must be a figure or a list of up to four (panels on "
+                               "one x axis)");
+                      for (const auto& f : n) plot.y.push_back(figure(f, "plot y"));
+                    }
+                  }
+                });
       if (plot.x.empty() || plot.y.empty()) r.Fail(item, "a plot needs x (a key path) and y");
+      if (!plot.right.empty() && plot.y.size() != 1)
+        r.Fail(item["right"],
+               "plot right (a figure on a right y axis) needs a single y figure, not " +
+                   std::to_string(plot.y.size()) + " panels");
       for (const StudyParameter& p : s.parameters)
         if (p.path == plot.x)
           for (const std::string& value : p.values)
             if (!ParseDouble(value))
               r.Fail(item["x"], "plot x '" + plot.x + "' takes the value '" + value +
                                     "', not a number: a plot needs numbers on its x axis");
-      for (const std::string& y : plot.y)
+      std::vector<std::string> plotted = plot.y;
+      if (!plot.right.empty()) plotted.push_back(plot.right);
+      for (const std::string& y : plotted)
         if (!IsOneOf(y, std::vector<std::string_view>(s.results.begin(), s.results.end())))
           s.results.push_back(y);
       s.plots.push_back(std::move(plot));

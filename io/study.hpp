@@ -41,7 +41,8 @@ struct StudyParameter {
 
 struct StudyPlot {
   std::string x;               ///< a parameter's path
-  std::vector<std::string> y;  ///< one or two figures (left axis, right axis)
+  std::vector<std::string> y;  ///< 1-4 figures: panels stacked on one x axis
+  std::string right;           ///< a figure on a right y axis of the (single) y panel, or ""
   std::string title;
   int line = 0;
 };

@@ -67,6 +67,31 @@ void Text(cairo_t* cr, const std::string& text, double x, double y, double h = 0
   cairo_show_text(cr, text.c_str());
 }
 
+// An axis's range: the data with a margin, out to nice ticks; a given end is kept.
+void NiceRange(const Range& data, const std::optional<double>& given_lo,
+               const std::optional<double>& given_hi, double* out_lo, double* out_hi) {
+  double lo = given_lo.value_or(data.lo), hi = given_hi.value_or(data.hi);
+  if (!(hi > lo)) lo -= 0.5, hi += 0.5;
+  // Headroom, so a peak does not run along the axes' edge; noise just below zero (a signal that
+  // starts at rest) does not move the axis down a whole tick.
+  const double room = 0.04 * (hi - lo);
+  if (!given_hi) hi += room;
+  if (!given_lo) {
+    if ((lo >= 0 && lo < 0.1 * (hi - lo)) || (lo < 0 && -lo < 0.01 * (hi - lo)))
+      lo = 0;
+    else
+      lo -= room;
+  }
+  if (!given_lo || !given_hi) {
+    const std::vector<double> ticks = NiceTicks(lo, hi, 5);
+    const double step = ticks.size() >= 2 ? ticks[1] - ticks[0] : (hi - lo);
+    if (!given_lo) lo = std::floor(lo / step + 1e-9) * step;
+    if (!given_hi) hi = std::ceil(hi / step - 1e-9) * step;
+  }
+  *out_lo = lo;
+  *out_hi = hi;
+}
+
 void Draw(cairo_t* cr, const Plot& plot, const PlotArea& area, const PlotStyle& style,
           bool pixels) {
   const PlotFrame f = LayoutPlot(plot, area, style);
@@ -114,13 +139,14 @@ void Draw(cairo_t* cr, const Plot& plot, const PlotArea& area, const PlotStyle& 
   cairo_rectangle(cr, ax.x, ax.y, ax.width, ax.height);
   cairo_clip(cr);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-  for (std::size_t i = 0; i < plot.series.size(); ++i) {
-    const PlotSeries& s = plot.series[i];
+  const auto stroke = [&](const PlotSeries& s, const Eigen::Vector3f& color, bool dashed,
+                          bool on_right) {
     CRASHREEL_ASSERT(s.t.size() == s.y.size());
-    SetColor(cr, ColorOf(s, i));
+    const auto y_of = [&](double v) { return on_right ? f.YRight(v) : f.Y(v); };
+    SetColor(cr, color);
     cairo_set_line_width(cr, style.line_width);
     const double dashes[] = {4 * style.line_width, 2.5 * style.line_width};
-    cairo_set_dash(cr, dashes, s.dashed ? 2 : 0, 0);
+    cairo_set_dash(cr, dashes, dashed ? 2 : 0, 0);
     const std::size_t columns = static_cast<std::size_t>(std::max(1.0, 2 * ax.width));
     const bool thin = s.t.size() > 4 * columns;
     bool pen = false;
@@ -132,7 +158,7 @@ void Draw(cairo_t* cr, const Plot& plot, const PlotArea& area, const PlotStyle& 
         continue;
       }
       if (!thin) {
-        const double x = f.X(s.t[k]), y = f.Y(s.y[k]);
+        const double x = f.X(s.t[k]), y = y_of(s.y[k]);
         pen ? cairo_line_to(cr, x, y) : cairo_move_to(cr, x, y);
         pen = true;
         ++k;
@@ -149,14 +175,28 @@ void Draw(cairo_t* cr, const Plot& plot, const PlotArea& area, const PlotStyle& 
       }
       const std::size_t order[] = {k, std::min(lo, hi), std::max(lo, hi), end - 1};
       for (std::size_t j : order) {
-        const double x = f.X(s.t[j]), y = f.Y(s.y[j]);
+        const double x = f.X(s.t[j]), y = y_of(s.y[j]);
         pen ? cairo_line_to(cr, x, y) : cairo_move_to(cr, x, y);
         pen = true;
       }
       k = end;
     }
     cairo_stroke(cr);
-  }
+  };
+  // Every series in legend order: the left axis's, then the right's (dashed unless coloured).
+  struct Drawn {
+    const PlotSeries* series;
+    Eigen::Vector3f color;
+    bool dashed;
+    bool right;
+  };
+  std::vector<Drawn> drawn;
+  for (const PlotSeries& series : plot.series)
+    drawn.push_back({&series, ColorOf(series, drawn.size()), series.dashed, false});
+  for (const PlotSeries& series : plot.right_series)
+    drawn.push_back(
+        {&series, ColorOf(series, drawn.size()), series.dashed || !series.color.has_value(), true});
+  for (const Drawn& d : drawn) stroke(*d.series, d.color, d.dashed, d.right);
   cairo_set_dash(cr, nullptr, 0, 0);
   cairo_restore(cr);
 
@@ -170,6 +210,8 @@ void Draw(cairo_t* cr, const Plot& plot, const PlotArea& area, const PlotStyle& 
     Text(cr, TickText(t * plot.x_scale), f.X(t), ax.y + ax.height + 1.15 * style.font, 0.5);
   for (double v : f.y_ticks)
     Text(cr, TickText(v), ax.x - 0.35 * style.font, f.Y(v) + 0.35 * style.font, 1);
+  for (double v : f.right_ticks)
+    Text(cr, TickText(v), ax.x + ax.width + 0.35 * style.font, f.YRight(v) + 0.35 * style.font);
   if (!plot.x_label.empty())
     Text(cr, plot.x_label, ax.x + ax.width / 2, ax.y + ax.height + 2.35 * style.font, 0.5);
   if (!plot.y_label.empty()) {
@@ -178,6 +220,14 @@ void Draw(cairo_t* cr, const Plot& plot, const PlotArea& area, const PlotStyle& 
     cairo_rotate(cr, -std::acos(-1.0) / 2);
     cairo_rel_move_to(cr, -TextWidth(cr, plot.y_label) / 2, 0);
     cairo_show_text(cr, plot.y_label.c_str());
+    cairo_restore(cr);
+  }
+  if (f.right && !plot.right_label.empty()) {
+    cairo_save(cr);
+    cairo_move_to(cr, area.x + area.width - 1.05 * style.font, ax.y + ax.height / 2);
+    cairo_rotate(cr, std::acos(-1.0) / 2);
+    cairo_rel_move_to(cr, -TextWidth(cr, plot.right_label) / 2, 0);
+    cairo_show_text(cr, plot.right_label.c_str());
     cairo_restore(cr);
   }
   if (!plot.title.empty()) {
@@ -202,15 +252,15 @@ void Draw(cairo_t* cr, const Plot& plot, const PlotArea& area, const PlotStyle& 
     notes = {ax.x + 2, ax.y + 2, width + 0.8 * style.font,
              line * static_cast<double>(plot.notes.size()) + 0.4 * style.font};
   }
-  const bool has_legend = plot.legend && plot.series.size() >= 2;
+  const bool has_legend = plot.legend && drawn.size() >= 2;
   const double swatch = 1.6 * style.font;
   Font(cr, style.font * 0.9);
   if (has_legend) {
     double width = 0;
-    for (const PlotSeries& s : plot.series) width = std::max(width, TextWidth(cr, s.label));
+    for (const Drawn& d : drawn) width = std::max(width, TextWidth(cr, d.series->label));
     const double w = width + swatch + 0.9 * style.font;
     legend = {ax.x + ax.width - w - 2, ax.y + 2, w,
-              line * static_cast<double>(plot.series.size()) + 0.3 * style.font};
+              line * static_cast<double>(drawn.size()) + 0.3 * style.font};
   }
 
   // Event markers: a dashed line each, the label in the first row from the top where it
@@ -273,18 +323,18 @@ void Draw(cairo_t* cr, const Plot& plot, const PlotArea& area, const PlotStyle& 
     SetColor(cr, style.background, 0.85);
     cairo_rectangle(cr, legend.x, legend.y, legend.w, legend.h);
     cairo_fill(cr);
-    for (std::size_t i = 0; i < plot.series.size(); ++i) {
+    for (std::size_t i = 0; i < drawn.size(); ++i) {
       const double y = legend.y + line * (static_cast<double>(i) + 0.5) + 0.15 * style.font;
-      SetColor(cr, ColorOf(plot.series[i], i));
+      SetColor(cr, drawn[i].color);
       cairo_set_line_width(cr, style.line_width);
       const double dashes[] = {4 * style.line_width, 2.5 * style.line_width};
-      cairo_set_dash(cr, dashes, plot.series[i].dashed ? 2 : 0, 0);
+      cairo_set_dash(cr, dashes, drawn[i].dashed ? 2 : 0, 0);
       cairo_move_to(cr, legend.x + 0.3 * style.font, y);
       cairo_line_to(cr, legend.x + 0.3 * style.font + swatch - 0.4 * style.font, y);
       cairo_stroke(cr);
       cairo_set_dash(cr, nullptr, 0, 0);
       SetColor(cr, style.ink);
-      Text(cr, plot.series[i].label, legend.x + 0.3 * style.font + swatch, y + 0.33 * style.font);
+      Text(cr, drawn[i].series->label, legend.x + 0.3 * style.font + swatch, y + 0.33 * style.font);
     }
   }
 }
@@ -322,41 +372,35 @@ PlotFrame LayoutPlot(const Plot& plot, const PlotArea& area, const PlotStyle& st
     for (double v : s.t) t.Add(v);
     for (double v : s.y) y.Add(v);
   }
-  if (t.Empty()) t = {0, 1};
   if (y.Empty()) y = {0, 1};
+  for (const PlotSeries& s : plot.right_series)
+    for (double v : s.t) t.Add(v);
+  if (t.Empty()) t = {0, 1};
   f.t_min = plot.t_min.value_or(t.lo);
   f.t_max = plot.t_max.value_or(t.hi);
   if (!(f.t_max > f.t_min)) f.t_max = f.t_min + 1;
-  // y: the data with a margin, out to nice ticks.
-  double lo = plot.y_min.value_or(y.lo), hi = plot.y_max.value_or(y.hi);
-  if (!(hi > lo)) lo -= 0.5, hi += 0.5;
-  // Headroom, so a peak does not run along the axes' edge; noise just below zero (a signal that
-  // starts at rest) does not move the axis down a whole tick.
-  const double room = 0.04 * (hi - lo);
-  if (!plot.y_max) hi += room;
-  if (!plot.y_min) {
-    if ((lo >= 0 && lo < 0.1 * (hi - lo)) || (lo < 0 && -lo < 0.01 * (hi - lo)))
-      lo = 0;
-    else
-      lo -= room;
-  }
-  if (!plot.y_min || !plot.y_max) {
-    const std::vector<double> ticks = NiceTicks(lo, hi, 5);
-    const double step = ticks.size() >= 2 ? ticks[1] - ticks[0] : (hi - lo);
-    if (!plot.y_min) lo = std::floor(lo / step + 1e-9) * step;
-    if (!plot.y_max) hi = std::ceil(hi / step - 1e-9) * step;
-  }
-  f.y_min = lo;
-  f.y_max = hi;
+  NiceRange(y, plot.y_min, plot.y_max, &f.y_min, &f.y_max);
   f.y_ticks = NiceTicks(f.y_min, f.y_max, 5);
-  // Margins from the font: tick labels left and below, the title above.
-  std::size_t label_chars = 1;
-  for (double v : f.y_ticks) label_chars = std::max(label_chars, TickText(v).size());
-  const double left = (plot.y_label.empty() ? 0.6 : 1.9) * style.font +
-                      0.62 * style.font * static_cast<double>(label_chars);
+  f.right = !plot.right_series.empty();
+  if (f.right) {
+    Range r;
+    for (const PlotSeries& s : plot.right_series)
+      for (double v : s.y) r.Add(v);
+    if (r.Empty()) r = {0, 1};
+    NiceRange(r, plot.right_min, plot.right_max, &f.right_min, &f.right_max);
+    f.right_ticks = NiceTicks(f.right_min, f.right_max, 5);
+  }
+  // Margins from the font: tick labels left (and right) and below, the title above.
+  const auto margin = [&](const std::vector<double>& ticks, const std::string& label) {
+    std::size_t label_chars = 1;
+    for (double v : ticks) label_chars = std::max(label_chars, TickText(v).size());
+    return (label.empty() ? 0.6 : 1.9) * style.font +
+           0.62 * style.font * static_cast<double>(label_chars);
+  };
+  const double left = margin(f.y_ticks, plot.y_label);
   const double top = (plot.title.empty() ? 0.8 : 1.9) * style.font;
   const double bottom = (plot.x_label.empty() ? 1.8 : 3.1) * style.font;
-  const double right = 0.9 * style.font;
+  const double right = f.right ? margin(f.right_ticks, plot.right_label) : 0.9 * style.font;
   f.axes = {area.x + left, area.y + top, std::max(1.0, area.width - left - right),
             std::max(1.0, area.height - top - bottom)};
   const int t_count = std::max(2, static_cast<int>(f.axes.width / (5 * style.font)));

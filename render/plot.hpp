@@ -49,6 +49,12 @@ struct Plot {
   std::optional<double> t_min, t_max, y_min, y_max;  ///< default: from the data
   std::vector<std::string> notes;  ///< lines in the upper left ("HIC36 780 (118-135 ms)")
   bool legend = true;              ///< when there are two or more series
+  /// Series on a second y axis at the right (two figures of different units against one
+  /// parameter, as in the seed report's figures 15-19), with its own label and range. Drawn
+  /// dashed unless they name a colour, and listed after `series` in the legend.
+  std::vector<PlotSeries> right_series;
+  std::string right_label;
+  std::optional<double> right_min, right_max;
 };
 
 /// Sizes and colours, in the output's units (pixels for images, points for SVG and PDF).
@@ -71,9 +77,15 @@ struct PlotFrame {
   PlotArea axes;
   double t_min = 0, t_max = 1, y_min = 0, y_max = 1;
   std::vector<double> t_ticks, y_ticks;  ///< in data units (s, plot unit)
+  bool right = false;                    ///< a right axis (Plot::right_series)
+  double right_min = 0, right_max = 1;
+  std::vector<double> right_ticks;
   double X(double t) const { return axes.x + (t - t_min) / (t_max - t_min) * axes.width; }
   double Y(double v) const {
     return axes.y + axes.height - (v - y_min) / (y_max - y_min) * axes.height;
+  }
+  double YRight(double v) const {
+    return axes.y + axes.height - (v - right_min) / (right_max - right_min) * axes.height;
   }
 };
 

@@ -10,7 +10,7 @@ vary:
 results: [far.hic, hic36.hic, head_strike.t, head_strike.speed_ft_s,
           head_strike.max_deflection_in, peaks.head_g, max_head_excursion_in, far.pass]
 plots:
-  - { x: ahead.contact.C0_lb_s_in, y: [far.hic, head_strike.max_deflection_in],
+  - { x: ahead.contact.C0_lb_s_in, y: far.hic, right: head_strike.max_deflection_in,
       title: "FAR HIC and padding deflection against C0_lb_s_in" }
 stills: { at: [head-strike, max-excursion], size: [480, 270] }
 contact_sheet: max-excursion

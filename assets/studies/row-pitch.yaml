@@ -8,7 +8,7 @@ vary:
 results: [far.hic, hic36.hic, head_strike.t, head_strike.speed_ft_s,
           head_strike.max_deflection_in, peaks.head_g, max_head_excursion_in, far.pass]
 plots:
-  - { x: ahead.row_pitch_in, y: [far.hic, head_strike.speed_ft_s],
+  - { x: ahead.row_pitch_in, y: far.hic, right: head_strike.speed_ft_s,
       title: "FAR HIC and head impact speed against row pitch" }
 stills: { at: [head-strike, max-excursion], size: [480, 270] }
 contact_sheet: max-excursion

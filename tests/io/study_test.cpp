@@ -188,6 +188,13 @@ TEST(Study, BadInputTable) {
       {"vary:\n  occupant: [hybrid2-50th, gebod-50th-male]\nplots:\n  - { x: occupant, y: "
        "far.hic }\n",
        "study.yaml:5: plot x 'occupant' takes the value 'hybrid2-50th', not a number"},
+      {"vary:\n  ahead.row_pitch_in: [35]\nplots:\n  - { x: ahead.row_pitch_in, y: [far.hic, "
+       "hic36.hic], right: head_strike.t }\n",
+       "study.yaml:5: plot right (a figure on a right y axis) needs a single y figure, not 2 "
+       "panels"},
+      {"vary:\n  ahead.row_pitch_in: [35]\nplots:\n  - { x: ahead.row_pitch_in, y: far.hic, "
+       "right: head_strike.tt }\n",
+       "study.yaml:5: plot right 'head_strike.tt' is not a figure of a run's summary"},
       {"vary:\n  ahead.row_pitch_in: [35]\nresults: [hic]\n",
        "study.yaml:4: result 'hic' is not a figure of a run's summary"},
       {"combine: zip\nvary:\n  ahead.row_pitch_in: [35, 36]\n  ahead.contact.A_lb: [720]\n",
@@ -244,6 +251,13 @@ TEST(Study, PlotsAddTheirFiguresToTheResults) {
       "  - { x: ahead.contact.A_lb, y: [far.hic, max_head_excursion_in] }\n"
       "stills: { at: [head-strike, 0.1], size: [320, 180] }\ncontact_sheet: t0.1s\n");
   EXPECT_EQ(s.results, (std::vector<std::string>{"hic36.hic", "far.hic", "max_head_excursion_in"}));
+  const StudySpec twin = Parse(
+      "vary:\n  ahead.contact.A_lb: [360, 720]\nplots:\n"
+      "  - { x: ahead.contact.A_lb, y: far.hic, right: head_strike.t }\n");
+  ASSERT_EQ(twin.plots.size(), 1u);
+  EXPECT_EQ(twin.plots[0].y, std::vector<std::string>{"far.hic"});
+  EXPECT_EQ(twin.plots[0].right, "head_strike.t");
+  EXPECT_EQ(twin.results, (std::vector<std::string>{"far.hic", "head_strike.t"}));
   ASSERT_EQ(s.stills.size(), 2u);
   EXPECT_EQ(s.stills[1].kind, StudyStill::Kind::kTime);
   EXPECT_DOUBLE_EQ(s.stills[1].time, 0.1);

@@ -119,6 +119,44 @@ TEST(Plot, DrawsTheCurveWhereTheLayoutSays) {
   }
 }
 
+// A right axis: its own range out to nice ticks, independent of the left one, and its series
+// drawn against it (a line from (0, 0.2) to (1, 0.6) on a right axis while the left holds 0-300).
+TEST(Plot, RightAxisHasItsOwnRangeAndItsSeriesFollowsIt) {
+  Plot p;
+  p.x_scale = 1;
+  p.y_label = "HIC";
+  p.right_label = "deflection (in)";
+  p.series.push_back({"HIC", {0, 1}, {0, 300}, Eigen::Vector3f(0, 0, 1), false});
+  p.right_series.push_back({"deflection", {0, 1}, {0.2, 0.6}, Eigen::Vector3f(1, 0, 0), false});
+  const PlotArea area{0, 0, 640, 360};
+  const PlotFrame f = LayoutPlot(p, area);
+  ASSERT_TRUE(f.right);
+  EXPECT_GE(f.y_max, 300);
+  EXPECT_LE(f.right_min, 0.2);
+  EXPECT_GE(f.right_max, 0.6);
+  EXPECT_LT(f.right_max, 1);  // nice ticks around the right data, not the left's 0-300
+  EXPECT_FALSE(f.right_ticks.empty());
+  // Room for the right axis's labels: the axes end well inside the area.
+  Plot left_only;
+  left_only.x_scale = 1;
+  left_only.y_label = p.y_label;
+  left_only.series = p.series;
+  const PlotFrame alone = LayoutPlot(left_only, area);
+  EXPECT_LT(f.axes.x + f.axes.width, alone.axes.x + alone.axes.width - 20);
+  Image image(640, 360);
+  DrawPlot(p, area, &image);
+  WritePng(std::string(CRASHREEL_TEST_OUTPUT_DIR) + "/plot_right_axis.png", image);
+  // Half way along, the red series is where the right axis puts 0.4 (within two pixels), and
+  // not where the left axis would put 0.4 (the bottom row).
+  const int x = static_cast<int>(f.X(0.5)), y = static_cast<int>(f.YRight(0.4));
+  bool red = false;
+  for (int dy = -2; dy <= 2; ++dy) {
+    const std::uint8_t* q = image.Pixel(x, y + dy);
+    red = red || (q[0] > 180 && q[1] < 120 && q[2] < 120);
+  }
+  EXPECT_TRUE(red) << "at " << x << "," << y;
+}
+
 // Expat parses the SVG: it is well-formed XML with an <svg> root of the requested size.
 struct SvgCheck {
   std::string root;

@@ -45,7 +45,8 @@ fs::path WriteStudy(const fs::path& dir, const std::string& extra = "") {
       "  pulse.triangle.rise_ms: [80, 80, 120, 80]\n"
       "  pulse.triangle.duration_ms: [160, 160, 100, 160]\n"
       "results: [far.hic, hic36.hic, max_head_excursion_in, head_strike.max_deflection_in]\n"
-      "plots:\n  - { x: ahead.contact.A_lb, y: [far.hic, head_strike.t] }\n" +
+      "plots:\n  - { x: ahead.contact.A_lb, y: [far.hic, head_strike.t] }\n"
+      "  - { x: ahead.contact.A_lb, y: far.hic, right: head_strike.max_deflection_in }\n" +
           extra);
 }
 
@@ -160,6 +161,14 @@ TEST(StudyCommand, TablesIdenticalWhateverJobsAndAFailureRecorded) {
             1000u);
   EXPECT_THAT(test::Slurp(dir / "j1" / "plots" / "far.hic+head_strike.t-vs-ahead.contact.A_lb.svg"),
               HasSubstr("<svg"));
+  // The plot with a right axis: one plot of the two figures.
+  EXPECT_THAT(test::Slurp(dir / "j1" / "plots" /
+                          "far.hic+head_strike.max_deflection_in-vs-ahead.contact.A_lb.svg"),
+              HasSubstr("<svg"));
+  EXPECT_EQ(test::Slurp(dir / "j1" / "plots" /
+                        "far.hic+head_strike.max_deflection_in-vs-ahead.contact.A_lb.svg"),
+            test::Slurp(dir / "j2" / "plots" /
+                        "far.hic+head_strike.max_deflection_in-vs-ahead.contact.A_lb.svg"));
   // No staging folder or log left.
   for (const auto& e : fs::directory_iterator(dir / "j1" / "variants"))
     EXPECT_NE(e.path().filename().string().front(), '.') << e.path();

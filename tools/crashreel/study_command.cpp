@@ -440,7 +440,8 @@ void Collect(const StudySpec& spec, const std::vector<StudyVariant>& variants, c
       << (dir / "study.csv").string() << ", " << (dir / "study.json").string() << "\n";
 
   // Plots: each figure against its parameter; one series per combination of the other
-  // parameters; several figures as panels stacked on one x axis.
+  // parameters; several figures as panels stacked on one x axis, or a second figure on a right
+  // y axis (`right:`, as the seed's figures 15-19 plot HIC and deflection).
   if (!spec.plots.empty()) {
     std::error_code ec;
     fs::create_directories(dir / "plots", ec);
@@ -449,7 +450,9 @@ void Collect(const StudySpec& spec, const std::vector<StudyVariant>& variants, c
     std::size_t px = 0;
     while (spec.parameters[px].path != sp.x) ++px;
     std::vector<render::Plot> panels;
-    for (const std::string& y : sp.y) {
+    std::vector<std::string> plotted = sp.y;
+    if (!sp.right.empty()) plotted.push_back(sp.right);
+    for (const std::string& y : plotted) {
       const std::size_t ry = static_cast<std::size_t>(
           std::find(spec.results.begin(), spec.results.end(), y) - spec.results.begin());
       render::Plot plot;
@@ -505,8 +508,26 @@ void Collect(const StudySpec& spec, const std::vector<StudyVariant>& variants, c
       if (plot.series.size() == 1) plot.legend = false;
       panels.push_back(std::move(plot));
     }
+    if (!sp.right.empty()) {
+      render::Plot& left = panels[0];
+      render::Plot& right = panels[1];
+      const auto name_series = [](render::Plot& plot, const std::string& figure,
+                                  const std::string& suffix) {
+        for (render::PlotSeries& series : plot.series)
+          series.label = (series.label == figure ? figure : series.label + ": " + figure) + suffix;
+      };
+      name_series(left, sp.y[0], "");
+      name_series(right, sp.right, " (right axis)");
+      if (sp.title.empty()) left.title = sp.y[0] + " and " + sp.right + " against " + sp.x;
+      for (std::string& note : left.notes) note = sp.y[0] + ": " + note;
+      left.right_series = std::move(right.series);
+      left.right_label = right.y_label;
+      for (const std::string& note : right.notes) left.notes.push_back(sp.right + ": " + note);
+      left.legend = true;
+      panels.pop_back();
+    }
     std::string name;
-    for (const std::string& y : sp.y) name += (name.empty() ? "" : "+") + y;
+    for (const std::string& y : plotted) name += (name.empty() ? "" : "+") + y;
     name = FileWord(name + "-vs-" + sp.x);
     const double width = 720, height = 60 + 260 * static_cast<double>(panels.size());
     WriteFile(dir / "plots" / (name + ".png"),
