@@ -203,7 +203,8 @@ std::vector<fs::path> VideoModuleCandidates() {
   std::error_code ec;
   const fs::path program = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) candidates.push_back(program.parent_path() / CRASHREEL_VIDEO_MODULE_NAME);
-  candidates.emplace_back(CRASHREEL_VIDEO_MODULE_PATH);
+  const fs::path built = CRASHREEL_VIDEO_MODULE_PATH;
+  if (candidates.empty() || candidates.front() != built) candidates.push_back(built);
   return candidates;
 }
 
