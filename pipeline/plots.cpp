@@ -165,7 +165,10 @@ render::Plot BuildChannelPlot(const ChannelPlotSpec& spec, const std::vector<Lab
           const std::string window_name =
               std::isinf(spec.hic_window) ? "HIC" : "HIC" + Format("%g", spec.hic_window * 1000);
           const std::string text = window_name + " " + Format("%.0f", h.hic);
-          render::PlotBand band{h.t1, h.t2, several_runs ? r.label + ": " + text : text};
+          // The note (upper left) states the window; the band itself is labelled only when
+          // several runs' windows must be told apart (a label beside one band crossed the curve
+          // and the tick lines after it).
+          render::PlotBand band{h.t1, h.t2, several_runs ? r.label + ": " + text : ""};
           // With several runs, each window in its run's colour.
           if (several_runs) {
             band.color = render::PaletteColor(plot.series.size());

@@ -538,13 +538,16 @@ RenderSetup Prepare(const LoadedScene& scene, std::vector<PointTrack>* taken_poi
       arrow.directions = directions({&fx, &fz}).first;
       // The dent: its depth and width, when the run records them.
       const Channel* depth = run.FindChannel(f.contact + "_deflection");
-      const Channel* chord = run.FindChannel(f.contact + "_chord");
-      if (depth && chord && depth->quantity == Quantity::kLength &&
-          chord->quantity == Quantity::kLength) {
+      const Channel* lo = run.FindChannel(f.contact + "_dent_lo");
+      const Channel* hi = run.FindChannel(f.contact + "_dent_hi");
+      if (depth && lo && hi && depth->quantity == Quantity::kLength &&
+          lo->quantity == Quantity::kLength && hi->quantity == Quantity::kLength) {
         same_time(force, *depth, key);
-        same_time(force, *chord, key);
+        same_time(force, *lo, key);
+        same_time(force, *hi, key);
         arrow.deflection = depth->values;
-        arrow.chord = chord->values;
+        arrow.dent_lo = lo->values;
+        arrow.dent_hi = hi->values;
       }
     } else {
       const std::string key = f.force.empty() ? "forces.components" : "forces.force";

@@ -196,22 +196,26 @@ std::optional<Arrow> ForceArrowAt(const Model& model, const ForceArrow& f, doubl
   arrow.name = f.name;
   arrow.tail = (f.push ? at.p - d : at.p).cast<float>();
   arrow.tip = (f.push ? at.p : at.p + d).cast<float>();
-  if (f.deflection.size() == f.force.size() && f.chord.size() == f.force.size()) {
+  if (f.deflection.size() == f.force.size() && f.dent_lo.size() == f.force.size() &&
+      f.dent_hi.size() == f.force.size()) {
     const double depth = (1 - w) * f.deflection[i] + w * f.deflection[j];
-    const double half = 0.5 * ((1 - w) * f.chord[i] + w * f.chord[j]);
+    const double lo = std::min(0.0, (1 - w) * f.dent_lo[i] + w * f.dent_lo[j]);
+    const double hi = std::max(0.0, (1 - w) * f.dent_hi[i] + w * f.dent_hi[j]);
     // The surface's direction in the x-z plane of the point's frame, square to the force.
     Eigen::Vector3d along = direction.cross(Eigen::Vector3d::UnitY());
-    if (depth > 0 && half > 0 && std::isfinite(depth + half) && along.norm() > 1e-9) {
+    if (depth > 0 && hi - lo > 0 && std::isfinite(depth + lo + hi) && along.norm() > 1e-9) {
       along = at.q * along.normalized();
       const Eigen::Vector3d n = at.q * direction;  // out of the surface, onto the segment
       const Eigen::Vector3d face = at.p + depth * n;
       arrow.deflection = depth;
       constexpr int kSteps = 16;
-      for (int k = -2 * kSteps; k <= 2 * kSteps; ++k) {
-        const double s = half * k / kSteps;
-        const double in = std::abs(s) < half ? depth * (1 - (s / half) * (s / half)) : 0.0;
+      for (int k = -kSteps; k <= kSteps; ++k) {
+        const double end = k < 0 ? lo : hi;
+        const double s = std::abs(end) * k / kSteps;
+        const double in = end != 0 ? depth * (1 - (s / end) * (s / end)) : depth;
         arrow.dent.push_back((face + s * along - in * n).cast<float>());
       }
+      arrow.dent.push_back(arrow.dent.front());  // the undeformed face, closing the outline
     }
   }
   return arrow;

@@ -96,9 +96,11 @@ struct ForceArrow {
   std::vector<Eigen::Vector3d> directions;  ///< per sample instead (unit, at's anchor frame)
   bool push = true;                         ///< the arrow ends at the point; false: it starts there
   Eigen::Vector3f color{0.93f, 0.42f, 0.0f};
-  /// A contact's penetration depth and dent width (its ellipse's chord at the undeformed
-  /// face) per sample, m: the struck surface is drawn dented (Arrow::dent); empty: no dent.
-  std::vector<double> deflection, chord;
+  /// A contact's penetration depth and the dent's ends (where its ellipse crosses the
+  /// undeformed face, within the face: signed distances from the point along the direction
+  /// crossed with +y) per sample, m: the struck surface is drawn dented (Arrow::dent); empty:
+  /// no dent.
+  std::vector<double> deflection, dent_lo, dent_hi;
 };
 
 /// A mesh whose vertices move on their own (a deformable part of an LS-DYNA deck drawn from
@@ -178,9 +180,10 @@ struct Arrow {
   float width = 3;   ///< pixels at 720p
   std::string name;  ///< the force's (ForceArrow::name)
   /// The struck surface as the contact law deformed it, in the plane of the force and the
-  /// sled's x-z plane: the undeformed face (square to the force, `deflection` beyond the point)
-  /// for a chord's width either side, and between, a parabola through the chord's ends and the
-  /// point; drawn over everything. Empty: no dent.
+  /// sled's x-z plane, a closed outline: from the dent's lower end on the undeformed face
+  /// (square to the force, `deflection` beyond the point) a parabola down to the point on each
+  /// side (its vertex there) up to the upper end, and the undeformed face back; drawn over
+  /// everything. Empty: no dent.
   double deflection = 0;  ///< m
   std::vector<Eigen::Vector3f> dent;
 };

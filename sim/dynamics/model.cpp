@@ -583,7 +583,8 @@ void OccupantModel::Evaluate(double t, const VectorQ& q, const VectorQ& qd, Eval
   out->contact_vector.assign(env.contacts.size(), Vector2d::Zero());
   out->contact_sled_point.assign(env.contacts.size(), Vector2d::Zero());
   out->contact_normal.assign(env.contacts.size(), Vector2d::Zero());
-  out->contact_chord.assign(env.contacts.size(), 0.0);
+  out->contact_dent_lo.assign(env.contacts.size(), 0.0);
+  out->contact_dent_hi.assign(env.contacts.size(), 0.0);
   out->belt_force.assign(env.belts.size(), 0.0);
   out->belt_elongation.assign(env.belts.size(), 0.0);
   if (options_.contacts) {
@@ -640,7 +641,23 @@ void OccupantModel::Evaluate(double t, const VectorQ& q, const VectorQ& qd, Eval
         const double qb = 2 * (u.x() * v.x() / (el.a * el.a) + u.y() * v.y() / (el.c * el.c));
         const double qc = u.x() * u.x() / (el.a * el.a) + u.y() * u.y() / (el.c * el.c) - 1;
         const double disc = qb * qb - 4 * qa * qc;
-        out->contact_chord[c] = disc > 0 && qa > 0 ? std::sqrt(disc) / qa : 0.0;
+        if (disc > 0 && qa > 0) {
+          double lo = (-qb - std::sqrt(disc)) / (2 * qa), hi = (-qb + std::sqrt(disc)) / (2 * qa);
+          // Within the face: its parameter along the tangent is linear in s (the face's line
+          // itself for a contact on the face, its projection for one at an end's corner).
+          const Vector2d slide_dir(-touch.push.y(), touch.push.x());
+          const double along = slide_dir.dot(face.tangent);
+          if (std::abs(along) > 0.1) {
+            const double base =
+                (touch.point + touch.depth * touch.push - face.origin).dot(face.tangent);
+            double a = (face.s_min - base) / along, b = (face.s_max - base) / along;
+            if (a > b) std::swap(a, b);
+            lo = std::max(lo, a);
+            hi = std::min(hi, b);
+          }
+          out->contact_dent_lo[c] = std::min(lo, 0.0);
+          out->contact_dent_hi[c] = std::max(hi, 0.0);
+        }
       }
       out->contact_friction[c] = ft;
       out->contact_rate[c] = rate;

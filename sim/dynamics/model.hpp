@@ -234,10 +234,11 @@ struct Evaluation {
   /// ellipse's boundary point, SolidTouch::point) and the direction of the normal force on the
   /// segment (SolidTouch::push, unit); zero while apart.
   std::vector<Eigen::Vector2d> contact_sled_point, contact_normal;
-  /// Each surface contact's chord: the length of the line square to the push at the depth's
-  /// far end (the undeformed face there) that lies inside the ellipse, m; the width of the dent
-  /// the ellipse makes. Zero while apart.
-  std::vector<double> contact_chord;
+  /// Each surface contact's dent: where the line square to the push at the depth's far end (the
+  /// undeformed face there) enters and leaves the ellipse, within the face's extent (a dent ends
+  /// where the struck face does), as signed distances along (−push.z, push.x) from the point of
+  /// action, m; lo <= 0 <= hi. Zero while apart.
+  std::vector<double> contact_dent_lo, contact_dent_hi;
   std::vector<double> belt_force, belt_elongation;
   SpineLoads spine;                              ///< the lumbar column (when the occupant has one)
   double time = 0;                               ///< s

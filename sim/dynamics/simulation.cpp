@@ -663,7 +663,7 @@ RunResult Simulate(const SimulationConfig& config, const std::function<void(doub
         env.belts[i].name + " tension",
         [i](const Evaluation& e, const Vector2d&) { return e.belt_force[i]; });
   struct Where {
-    std::size_t first;  // the signal of its _px (then _pz, _fx, _fz)
+    std::size_t first;  // the signal of its _px (then _pz, _fx, _fz, _dent_lo, _dent_hi)
     std::size_t contact;
   };
   std::vector<Where> where;
@@ -690,8 +690,12 @@ RunResult Simulate(const SimulationConfig& config, const std::function<void(doub
         [i](const Evaluation& e, const Vector2d&) {
           return e.contact_force[i] * e.contact_normal[i].y();
         });
-    add(base + "_chord", Quantity::kLength, "width of the dent: the ellipse's chord at the face",
-        [i](const Evaluation& e, const Vector2d&) { return e.contact_chord[i]; });
+    // The dent's ends along the face from the point, (−_fz, _fx) positive: the ellipse's chord
+    // at the undeformed face, within the face.
+    add(base + "_dent_lo", Quantity::kLength, "the dent's lower end along the face from the point",
+        [i](const Evaluation& e, const Vector2d&) { return e.contact_dent_lo[i]; });
+    add(base + "_dent_hi", Quantity::kLength, "the dent's upper end along the face from the point",
+        [i](const Evaluation& e, const Vector2d&) { return e.contact_dent_hi[i]; });
   }
   for (std::size_t i = 0; i < env.sphere_contacts.size(); ++i) {
     add(env.sphere_contacts[i].name + "_force", Quantity::kForce, "normal force",
@@ -792,7 +796,7 @@ RunResult Simulate(const SimulationConfig& config, const std::function<void(doub
     for (double f : signals[w.first + 2].channel.values) touched = touched || f != 0;
     for (double f : signals[w.first + 3].channel.values) touched = touched || f != 0;
     if (!touched)
-      for (std::size_t k = 0; k < 5; ++k) keep[w.first + k] = false;
+      for (std::size_t k = 0; k < 6; ++k) keep[w.first + k] = false;  // _px .. _dent_hi
   }
   for (std::size_t k = 0; k < signals.size(); ++k) {
     if (!keep[k]) continue;

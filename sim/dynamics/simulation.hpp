@@ -164,7 +164,8 @@ struct RunResult {
   /// torso_strap (the shoulder belt) tensions; each contact's <surface>_<segment>_<ellipse>_force
   /// and _deflection, and, for a contact that touched, its point of action _px, _pz and its
   /// normal force's components _fx, _fz (sled frame: Evaluation::contact_sled_point and
-  /// contact_normal) and the dent's width _chord; head_knee_..._force and _deflection.
+  /// contact_normal) and the dent's ends _dent_lo, _dent_hi (Evaluation::contact_dent_lo);
+  /// head_knee_..._force and _deflection.
   std::shared_ptr<const TimeBase> channel_time;
   std::vector<Channel> channels;
   // Summary.

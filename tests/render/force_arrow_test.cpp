@@ -69,23 +69,33 @@ TEST(ForceArrows, LengthIsForceTimesScaleAlongTheRecordedDirection) {
   EXPECT_TRUE(BuildDrawList(m, 0.5, Frame::kSled, Camera{}, Style{}).arrows.empty());
 }
 
-// The dent: the undeformed face square to the force, the recorded deflection beyond the point,
-// a chord wide, a parabola through the chord's ends and the point.
-TEST(ForceArrows, ADentOfTheRecordedDepthAndWidthAtThePoint) {
+// The dent: a closed outline from its lower end on the undeformed face (square to the force,
+// the recorded deflection beyond the point), a half parabola each side with its vertex at the
+// point, up to the upper end, and the face back; its ends where the run recorded them.
+TEST(ForceArrows, ADentOfTheRecordedDepthAndEndsAtThePoint) {
   Model m = MovingHead();
   ForceArrow f = RecordedContact();
   f.deflection = {0, 0.02, 0.04};
-  f.chord = {0, 0.1, 0.2};
+  // Asymmetric, as where the struck face ends beside the point.
+  f.dent_lo = {0, -0.06, -0.12};
+  f.dent_hi = {0, 0.02, 0.04};
   m.forces.push_back(f);
   const Arrow a = BuildDrawList(m, 0.5, Frame::kSled, Camera{}, Style{}).arrows.at(0);
   EXPECT_DOUBLE_EQ(a.deflection, 0.02);
-  ASSERT_EQ(a.dent.size(), 65u);
-  // The force is along -x at (1.5, 0, -1.2): the face is the plane x = 1.48, the dent 0.1 wide.
-  EXPECT_TRUE(a.dent[32].isApprox(a.tip, 1e-6f));
-  for (const std::size_t k : {std::size_t{0}, std::size_t{16}, std::size_t{48}, std::size_t{64}})
+  ASSERT_EQ(a.dent.size(), 34u);
+  // The force is along -x at (1.5, 0, -1.2): the face is the plane x = 1.48; along the face is
+  // (-x) x (+y) = -z, so the lower end lies 0.06 above the point (+z), the upper 0.02 below.
+  EXPECT_TRUE(a.dent[16].isApprox(a.tip, 1e-6f));
+  for (const std::size_t k : {std::size_t{0}, std::size_t{32}, std::size_t{33}})
     EXPECT_NEAR(a.dent[k].x(), 1.48f, 1e-6f) << k;
-  EXPECT_NEAR(a.dent[16].z() - a.dent[48].z(), 0.1f, 1e-6f);
-  EXPECT_NEAR(a.dent[24].x(), 1.48f + 0.02f * 0.75f, 1e-6f);  // halfway: 3/4 of the depth
+  EXPECT_NEAR(a.dent[0].z(), -1.2f + 0.06f, 1e-6f);
+  EXPECT_NEAR(a.dent[32].z(), -1.2f - 0.02f, 1e-6f);
+  EXPECT_TRUE(a.dent[33].isApprox(a.dent[0], 1e-6f));  // closed along the face
+  // Halfway to either end: 3/4 of the depth in, whatever that side's length.
+  EXPECT_NEAR(a.dent[8].x(), 1.48f + 0.02f * 0.75f, 1e-6f);
+  EXPECT_NEAR(a.dent[8].z(), -1.2f + 0.03f, 1e-6f);
+  EXPECT_NEAR(a.dent[24].x(), 1.48f + 0.02f * 0.75f, 1e-6f);
+  EXPECT_NEAR(a.dent[24].z(), -1.2f - 0.01f, 1e-6f);
   // Without a depth (apart, or channels that do not record it): no dent.
   m.forces[0].deflection = {0, 0, 0};
   EXPECT_TRUE(BuildDrawList(m, 0.5, Frame::kSled, Camera{}, Style{}).arrows.at(0).dent.empty());

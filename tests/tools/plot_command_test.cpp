@@ -66,7 +66,10 @@ TEST(CliPlot, ResultantAndHicWindowFromTheComponents) {
   ASSERT_EQ(p.bands.size(), 1u);
   EXPECT_NEAR((p.bands[0].t0 + p.bands[0].t1) / 2, 0.015, 1e-4);
   EXPECT_NEAR(p.bands[0].t1 - p.bands[0].t0, 0.0067, 2e-4);
-  EXPECT_THAT(p.bands[0].label, HasSubstr("HIC36 "));
+  // One run: the note says the window; the band is not labelled as well.
+  EXPECT_EQ(p.bands[0].label, "");
+  ASSERT_EQ(p.notes.size(), 1u);
+  EXPECT_THAT(p.notes[0], HasSubstr("HIC36 "));
   // SI units on request.
   const render::Plot si = pipeline::BuildChannelPlot(spec, {{&run, "a"}}, {true});
   EXPECT_EQ(si.y_label, "acceleration (mps2)");

@@ -245,8 +245,8 @@ TEST(Simulation, SeedBulkheadCaseStrikesTheBulkhead) {
 // bulkhead_head_skull_px, _pz, _fx, _fz): at every pose sample in contact the point lies on
 // the skull's contact ellipse (from the written pose), where the ellipse's outward normal is
 // opposite to the force, its depth behind the bulkhead face is the recorded deflection, and the
-// force is the face's normal (aft) times the recorded normal force; the recorded chord is the
-// width of the ellipse's part behind the face.
+// force is the face's normal (aft) times the recorded normal force; the recorded dent's ends
+// are where the ellipse's part behind the face begins and ends along it.
 TEST(Simulation, ContactPointAndDirectionAreTheLaws) {
   SimulationConfig c;
   c.sled.pulse = Pulse::Triangle(16.9 * kStandardGravity, 0.080, 0.160);
@@ -262,8 +262,8 @@ TEST(Simulation, ContactPointAndDirectionAreTheLaws) {
   const Channel *force = r.Find(base + "_force"), *depth = r.Find(base + "_deflection");
   const Channel *px = r.Find(base + "_px"), *pz = r.Find(base + "_pz");
   const Channel *fx = r.Find(base + "_fx"), *fz = r.Find(base + "_fz");
-  const Channel* chord = r.Find(base + "_chord");
-  ASSERT_TRUE(force && depth && px && pz && fx && fz && chord);
+  const Channel *lo_end = r.Find(base + "_dent_lo"), *hi_end = r.Find(base + "_dent_hi");
+  ASSERT_TRUE(force && depth && px && pz && fx && fz && lo_end && hi_end);
   EXPECT_EQ(px->quantity, Quantity::kLength);
   EXPECT_EQ(fx->quantity, Quantity::kForce);
   // Contacts that never touched carry no point (the bulkhead's arms: none of them reach it).
@@ -299,8 +299,8 @@ TEST(Simulation, ContactPointAndDirectionAreTheLaws) {
     EXPECT_NEAR((outward + f.normalized()).norm(), 0, 1e-6) << r.pose_times[k];
     EXPECT_NEAR((f.normalized() - Eigen::Vector2d(-1, 0)).norm(), 0, 1e-9) << r.pose_times[k];
     EXPECT_NEAR(p.x() - c.row_pitch, depth->values[j], 1e-9) << r.pose_times[k];
-    // The dent's width: the extent along the face (z) of the ellipse's part behind the face
-    // plane x = row pitch, from 20000 points of its boundary.
+    // The dent: the extent along the face (z) of the ellipse's part behind the face plane
+    // x = row pitch, from 20000 points of its boundary (all within the bulkhead's 48 in).
     double lo = 1e9, hi = -1e9;
     for (int s = 0; s < 20000; ++s) {
       const double u = 2 * 3.14159265358979323846 * s / 20000;
@@ -308,10 +308,58 @@ TEST(Simulation, ContactPointAndDirectionAreTheLaws) {
           centre + axes * Eigen::Vector2d(skull.a * std::cos(u), skull.c * std::sin(u));
       if (q.x() >= c.row_pitch) lo = std::min(lo, q.y()), hi = std::max(hi, q.y());
     }
-    EXPECT_NEAR(chord->values[j], hi - lo, 1e-4) << r.pose_times[k];
+    // Along (-fz, fx) = (0, -1) from the point: z decreasing.
+    EXPECT_NEAR(lo_end->values[j], p.y() - hi, 1e-4) << r.pose_times[k];
+    EXPECT_NEAR(hi_end->values[j], p.y() - lo, 1e-4) << r.pose_times[k];
   }
   std::printf("%d pose samples in contact checked\n", checked);
   EXPECT_GT(checked, 5);
+}
+
+// A dent ends where the struck face does: the shank reaching under the seat ahead (its back's
+// rear face runs 4.5 in below the seat's pivot, no further) is dented only along that face,
+// though its long ellipse crosses the face's line far beyond it.
+TEST(Simulation, ADentStaysOnItsFace) {
+  SimulationConfig c = Far25Test2();
+  c.front = FrontKind::kSeatBack;
+  c.row_pitch = 35 * kInch;
+  const RunResult r = Simulate(c);
+  // The face as the simulation builds it (simulation.cpp: the seat ahead's pivot 35 in ahead of
+  // this seat's at (0, -15.2) in, its back's rear face 4 in behind it, pitched 105 deg).
+  const auto dir = [](double deg) -> Eigen::Vector2d {
+    return PitchMatrix(deg * kDegToRad) * Eigen::Vector2d::UnitX();
+  };
+  const Eigen::Vector2d origin = Eigen::Vector2d(35, -15.2) * kInch + dir(15) * (-4.0 * kInch),
+                        tangent = dir(105);
+  const double s_min = -4.5 * kInch, s_max = 26 * kInch;
+  int at_end = 0, checked = 0;
+  for (const char* side : {"right", "left"}) {
+    const std::string base = std::string("seat_ahead_") + side + "_lower_leg_shank";
+    const Channel *force = r.Find(base + "_force"), *depth = r.Find(base + "_deflection");
+    const Channel *px = r.Find(base + "_px"), *pz = r.Find(base + "_pz");
+    const Channel *fx = r.Find(base + "_fx"), *fz = r.Find(base + "_fz");
+    const Channel *lo = r.Find(base + "_dent_lo"), *hi = r.Find(base + "_dent_hi");
+    ASSERT_TRUE(force && depth && px && pz && fx && fz && lo && hi) << base;
+    for (std::size_t j = 0; j < force->values.size(); ++j) {
+      if (!(force->values[j] > 0)) continue;
+      ++checked;
+      const Eigen::Vector2d push = Eigen::Vector2d(fx->values[j], fz->values[j]).normalized();
+      const Eigen::Vector2d slide(-push.y(), push.x());
+      const Eigen::Vector2d base_point =
+          Eigen::Vector2d(px->values[j], pz->values[j]) + depth->values[j] * push;
+      EXPECT_LE(lo->values[j], 0);
+      EXPECT_GE(hi->values[j], 0);
+      for (const double s : {lo->values[j], hi->values[j]}) {
+        const double on = (base_point + s * slide - origin).dot(tangent);
+        EXPECT_GE(on, s_min - 1e-6) << base << " at " << r.channel_time->times[j];
+        EXPECT_LE(on, s_max + 1e-6) << base << " at " << r.channel_time->times[j];
+        at_end += std::abs(on - s_min) < 1e-6;  // a micron
+      }
+    }
+  }
+  std::printf("%d samples in contact, %d dent ends at the face's lower end\n", checked, at_end);
+  EXPECT_GT(checked, 50);
+  EXPECT_GT(at_end, 10) << "the shank's ellipse runs past the face's end";
 }
 
 // A step far too coarse for a stiff cushion: the state stops being finite, the run says when
