@@ -110,7 +110,13 @@ crashreel::Run ChannelRun(const LoadedScene& scene, const std::optional<RunSourc
     RunSourceSpec src;
     src.file = beside;
     src.line = line;
-    return read(src);
+    crashreel::Run run = read(src);
+    // A run folder's events (simulate's head strike) mark the panel's plots as they mark
+    // `crashreel plot`'s of the folder.
+    const std::filesystem::path events = spec.poses.file.parent_path() / "events.csv";
+    if (run.events.empty() && std::filesystem::exists(events, ec))
+      run.events = ParseEventsCsv(ReadTextFile(events.string()), events.string());
+    return run;
   }
   return scene.run;
 }

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "io/png.hpp"
+#include "io/run_file.hpp"
+#include "pipeline/render_setup.hpp"
 #include "tests/image_support.hpp"
 #include "tests/test_support.hpp"
 #include "tests/tools/cli_runner.hpp"
@@ -34,6 +36,11 @@ fs::path SimulatedRun(const std::string& config, const std::string& name) {
 
 const fs::path& Test2() {
   static const fs::path run = SimulatedRun("far25-562-test2.yaml", "test2");
+  return run;
+}
+
+const fs::path& Bulkhead() {
+  static const fs::path run = SimulatedRun("bulkhead-head-strike.yaml", "bulkhead");
   return run;
 }
 
@@ -133,7 +140,7 @@ TEST(AnalysisGolden, PanelWithItsCursor) {
 }
 
 TEST(AnalysisGolden, GhostOfTheBulkheadRun) {
-  const fs::path other = SimulatedRun("bulkhead-head-strike.yaml", "bulkhead");
+  const fs::path& other = Bulkhead();
   const fs::path scene =
       SceneOf(Test2(), kLayers,
               "camera: { preset: side, projection: ortho }\noverlay: { time: false }\n"
@@ -170,6 +177,24 @@ TEST(AnalysisGolden, FollowCameraOnTheHead) {
               "follow");
   const Image image = Still(scene, "0.15", "400x300");
   EXPECT_EQ(test::MatchesBaseline(image, "analysis_follow", kTolerance), "");
+}
+
+// The scene simulate writes names poses.csv; the panel's plots still mark the run folder's
+// events (events.csv: the head strike), as `crashreel plot` does.
+TEST(AnalysisGolden, ThePanelMarksTheRunsHeadStrike) {
+  const std::vector<Event> events = ParseEventsCsv(test::Slurp(Bulkhead() / "events.csv"), "");
+  ASSERT_EQ(events.size(), 1u);
+  ASSERT_EQ(events[0].name, "head_strike");
+  const pipeline::RenderSetup setup =
+      pipeline::PrepareRender(pipeline::LoadSceneFiles(Bulkhead() / "scene.yaml"));
+  ASSERT_EQ(setup.panel.size(), 3u);
+  for (const render::Plot& plot : setup.panel) {
+    ASSERT_EQ(plot.markers.size(), 1u);
+    EXPECT_DOUBLE_EQ(plot.markers[0].t, events[0].time);
+    char label[64];
+    std::snprintf(label, sizeof label, "head strike %.0f ms", events[0].time * 1000);
+    EXPECT_EQ(plot.markers[0].label, label);
+  }
 }
 
 }  // namespace
