@@ -312,6 +312,11 @@ void Renderer::Draw(const DrawList& list, Image* out) {
   std::sort(translucent.begin(), translucent.end(), [&](const DrawItem* a, const DrawItem* b) {
     return (view * a->model).col(3).z() < (view * b->model).col(3).z();  // eye looks down -z
   });
+  // Opaque items nearest first, so that llvmpipe's early depth test rejects what they hide
+  // before it is shaded (the picture is the same: depth-tested, whatever the order).
+  std::stable_sort(opaque.begin(), opaque.end(), [&](const DrawItem* a, const DrawItem* b) {
+    return (view * a->model).col(3).z() > (view * b->model).col(3).z();
+  });
   auto draw_surfaces = [&](bool background, const std::vector<const DrawItem*>& items) {
     const bool unlit = background || stages == DrawStages::kUnlit;
     glUseProgram(m.surface_program);
