@@ -149,8 +149,8 @@ class Parser {
     if (ec != std::errc() || end != s.data() + s.size()) {
       // "12." and "1.2e3" are integers written as reals by some writers.
       const std::optional<double> d = ParseFortranReal(s);
-      if (d && *d == static_cast<double>(static_cast<std::int64_t>(*d)) && std::abs(*d) < 9e15)
-        return static_cast<std::int64_t>(*d);
+      // The range first: converting a double outside int64's range (or NaN) is undefined.
+      if (d && std::abs(*d) < 9e15 && *d == std::trunc(*d)) return static_cast<std::int64_t>(*d);
       Fail(std::string(what) + " must be an integer, got '" + std::string(s) + "'");
     }
     return v;

@@ -237,6 +237,9 @@ TEST(KeywordDeck, BadInputTable) {
       {head + "*ELEMENT_SHELL\n1,4,1,2,3\n", 10, "names part 4, which no *PART defines"},
       {head + "*ELEMENT_SHELL\n1,1,1,2\n", 10, "needs at least three nodes"},
       {head + "*ELEMENT_SHELL\n1,1,1,x2,3\n", 10, "node must be an integer, got 'x2'"},
+      // Beyond int64 or not a number (found by the fuzzer: converting them was undefined).
+      {head + "*ELEMENT_SHELL\n1,1,1,2.2e24,3\n", 10, "node must be an integer, got '2.2e24'"},
+      {head + "*ELEMENT_SHELL\n1,1,1,nan,3\n", 10, "node must be an integer, got 'nan'"},
       {head + "*NODE\n4,0,abc,0\n", 10, "*NODE: Y must be a number, got 'abc'"},
       {head + "*NODE\n       5      1.0.0\n", 10, "*NODE: X must be a number"},
       {head + "*NODE\n2,5,5,5\n", 10, "node 2 is defined twice"},
