@@ -967,7 +967,8 @@ SceneSpec LoadScene(const std::filesystem::path& path) {
     bool have_geometry = false;
     const std::string where = "objects entry at line " + std::to_string(object.line);
     r.ForEach(item, where,
-              {"name", "geometry", "attach", "position", "bryant_deg", "color", "units", "row"},
+              {"name", "geometry", "attach", "segment", "position", "bryant_deg", "color", "units",
+               "row"},
               [&](const std::string& k, const YAML::Node& v) {
                 if (k == "name") {
                   object.name = r.String(v, "name");
@@ -977,6 +978,10 @@ SceneSpec LoadScene(const std::filesystem::path& path) {
                 } else if (k == "attach") {
                   object.attach = r.Choice<Attach>(
                       v, "attach", {{"sled", Attach::kSled}, {"ground", Attach::kGround}});
+                  if (item["segment"].IsDefined())
+                    r.Fail(v, where + ": attach and segment exclude each other");
+                } else if (k == "segment") {
+                  object.segment = r.String(v, "segment");
                 } else if (k == "position") {
                   placement.position = r.Vector<3>(v, "position");
                 } else if (k == "bryant_deg") {

@@ -42,6 +42,10 @@ struct ObjectSpec {
   std::string name;
   std::filesystem::path geometry;
   Attach attach = Attach::kSled;
+  /// Non-empty: the object rides this segment of the run's poses instead (a structure body of
+  /// `simulate`, such as a stroking seat's seat_pan, whose pose moves the seat from where it
+  /// stands at rest), `placement` in the segment's frame.
+  std::string segment;
   Pose placement;  ///< X_FrameObject, metres
   Eigen::Vector3f color{0.6f, 0.6f, 0.65f};
   double metres_per_unit = 1;

@@ -198,6 +198,7 @@ FrameRenderer::FrameRenderer(const RenderSetup& setup)
     plots_ = setup.panel;
     plot_areas_ = render::StackAreas(setup.panel_area, static_cast<int>(plots_.size()),
                                      std::round(0.02 * setup.output.height));
+    render::AlignStacked(&plots_, plot_areas_, PanelStyle());
   }
   const OverlaySpec& o = setup.overlay;
   if (o.time || o.frame || !o.title.empty() || !setup.legend.empty() || setup.force_key)
@@ -231,6 +232,15 @@ double PixelsPerMetre(const render::Camera& camera, double view_height) {
   // At the target's depth.
   const double distance = (camera.target - camera.eye).norm();
   return view_height / (2 * distance * std::tan(0.5 * camera.fov_deg * kDegToRad));
+}
+
+render::PlotStyle FrameRenderer::PanelStyle() const {
+  const double h = setup_.output.height;
+  render::PlotStyle style;
+  style.font = std::max(9.0, 12.0 * h / 720.0);
+  style.line_width = 1.5 * std::max(1.0, h / 720.0);
+  style.background = setup_.style.background;
+  return style;
 }
 
 void FrameRenderer::DrawForceKey(double t, Image* out) {
@@ -322,10 +332,7 @@ void FrameRenderer::Draw(double t, std::int64_t frame, Image* out) {
     }
     // The panel's background (the gaps between the plots), then the plots.
     fill_area(setup_.panel_area);
-    render::PlotStyle style;
-    style.font = std::max(9.0, 12.0 * h / 720.0);
-    style.line_width = 1.5 * std::max(1.0, h / 720.0);
-    style.background = setup_.style.background;
+    const render::PlotStyle style = PanelStyle();
     for (std::size_t i = 0; i < plots_.size(); ++i) {
       plots_[i].cursor = t;
       render::DrawPlot(plots_[i], plot_areas_[i], out, style);
@@ -411,12 +418,20 @@ RenderSetup Prepare(const LoadedScene& scene, std::vector<PointTrack>* taken_poi
     if (row.empty())
       throw Error(spec.file.string(), 0,
                   "seat2: no object forms the seat row (mark the seat's objects with row: true)");
+    std::vector<std::string> riding;  // row objects on a segment (a stroking seat's pan)
+    for (const ObjectSpec& o : spec.objects)
+      if (!o.segment.empty()) riding.push_back(o.name);
     const std::size_t n = setup.model.bodies.size();
     for (std::size_t i = 0; i < n; ++i) {
       render::Body body = setup.model.bodies[i];
-      if (body.anchor == render::Anchor::kSegment ||
-          std::find(row.begin(), row.end(), body.name) == row.end())
-        continue;
+      if (std::find(row.begin(), row.end(), body.name) == row.end()) continue;
+      if (body.anchor == render::Anchor::kSegment) {
+        // The occupant's segments stay; a row object riding a structure body of this run is
+        // copied where it stands at rest (the row ahead has no occupant moving it).
+        if (std::find(riding.begin(), riding.end(), body.name) == riding.end()) continue;
+        body.anchor = render::Anchor::kSled;
+        body.segment.clear();
+      }
       body.name += " (row 2)";
       body.offset =
           Pose{Eigen::Vector3d(spec.seat2->row_pitch, 0, 0), Eigen::Quaterniond::Identity()} *

@@ -69,6 +69,7 @@ class FrameRenderer {
 
  private:
   void DrawForceKey(double t, Image* out);
+  render::PlotStyle PanelStyle() const;  ///< the panel's fonts and lines at the frame's height
   const RenderSetup& setup_;
   std::unique_ptr<render::Renderer> renderer_;
   std::unique_ptr<render::TextOverlay> text_;

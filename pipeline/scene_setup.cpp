@@ -322,6 +322,8 @@ LoadedScene LoadSceneFiles(SceneSpec spec_in) {
   std::set<std::string> modelled;
   if (deck_parts)
     for (const auto& [part, segment] : deck_parts->segment_of_part) modelled.insert(segment);
+  for (const ObjectSpec& object : spec.objects)
+    if (!object.segment.empty()) modelled.insert(object.segment);  // an object rides it
   for (const SegmentSpec& seg : spec.occupant.segments) {
     modelled.insert(seg.name);
     if (!model.poses.Find(seg.name))
@@ -553,11 +555,15 @@ LoadedScene LoadSceneFiles(SceneSpec spec_in) {
     model.belts.push_back(std::move(belt));
   }
   for (const ObjectSpec& object : spec.objects) {
+    if (!object.segment.empty())
+      RequireSegment(model.poses, object.segment, "objects.segment", spec.file, object.line);
     model.bodies.push_back(
         {object.name,
          load("object", object.name, object.geometry, object.metres_per_unit, object.scale),
-         object.attach == Attach::kGround ? render::Anchor::kGround : render::Anchor::kSled, "",
-         object.placement, object.color});
+         !object.segment.empty()            ? render::Anchor::kSegment
+         : object.attach == Attach::kGround ? render::Anchor::kGround
+                                            : render::Anchor::kSled,
+         object.segment, object.placement, object.color});
   }
   if (deck_parts) AddDeckBodies(*deck_parts, poses_file, &scene);
   // Geometry whose faces all have zero area renders as nothing in a shaded view: say which.

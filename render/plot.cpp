@@ -397,15 +397,33 @@ PlotFrame LayoutPlot(const Plot& plot, const PlotArea& area, const PlotStyle& st
     return (label.empty() ? 0.6 : 1.9) * style.font +
            0.62 * style.font * static_cast<double>(label_chars);
   };
-  const double left = margin(f.y_ticks, plot.y_label);
+  const double left = std::max(plot.min_left, margin(f.y_ticks, plot.y_label));
   const double top = (plot.title.empty() ? 0.8 : 1.9) * style.font;
   const double bottom = (plot.x_label.empty() ? 1.8 : 3.1) * style.font;
-  const double right = f.right ? margin(f.right_ticks, plot.right_label) : 0.9 * style.font;
+  const double right = std::max(
+      plot.min_right, f.right ? margin(f.right_ticks, plot.right_label) : 0.9 * style.font);
   f.axes = {area.x + left, area.y + top, std::max(1.0, area.width - left - right),
             std::max(1.0, area.height - top - bottom)};
   const int t_count = std::max(2, static_cast<int>(f.axes.width / (5 * style.font)));
   f.t_ticks = NiceTicks(f.t_min, f.t_max, t_count);
   return f;
+}
+
+void AlignStacked(std::vector<Plot>* plots, const std::vector<PlotArea>& areas,
+                  const PlotStyle& style) {
+  CRASHREEL_ASSERT(plots->size() == areas.size());
+  double left = 0, right = 0;
+  for (std::size_t i = 0; i < plots->size(); ++i) {
+    Plot& p = (*plots)[i];
+    p.min_left = p.min_right = 0;
+    const PlotFrame f = LayoutPlot(p, areas[i], style);
+    left = std::max(left, f.axes.x - areas[i].x);
+    right = std::max(right, areas[i].x + areas[i].width - (f.axes.x + f.axes.width));
+  }
+  for (Plot& p : *plots) {
+    p.min_left = left;
+    p.min_right = right;
+  }
 }
 
 std::vector<PlotArea> StackAreas(const PlotArea& area, int n, double gap) {

@@ -55,6 +55,9 @@ struct Plot {
   std::vector<PlotSeries> right_series;
   std::string right_label;
   std::optional<double> right_min, right_max;
+  /// px: the axes start at least this far in from the area's left and right edges, so that
+  /// stacked plots share their time axis's pixels (AlignStacked sets them).
+  double min_left = 0, min_right = 0;
 };
 
 /// Sizes and colours, in the output's units (pixels for images, points for SVG and PDF).
@@ -91,6 +94,11 @@ struct PlotFrame {
 
 /// The layout DrawPlot uses (for tests and for placing things over a plot).
 PlotFrame LayoutPlot(const Plot& plot, const PlotArea& area, const PlotStyle& style = {});
+
+/// Plots stacked in `areas` (one each, equally wide) given the widest plot's margins, so that
+/// their axes line up and one time falls on the same pixel column in each (a panel's cursor).
+void AlignStacked(std::vector<Plot>* plots, const std::vector<PlotArea>& areas,
+                  const PlotStyle& style);
 
 /// Draws the plot into `area` of `image` (opaque: the area is filled with the background).
 /// The cursor is a one-pixel line in the pixel column floor(frame.X(cursor)).

@@ -193,6 +193,10 @@ const BadScene kBadScenes[] = {
      "poses: poses.csv\noccupant: occupant.yaml\nobjects:\n  - { geometry: box.obj, attach: seat "
      "}\n",
      "scene.yaml:4: attach must be one of sled, ground, got 'seat'"},
+    {"object_attach_and_segment",
+     "poses: poses.csv\noccupant: occupant.yaml\nobjects:\n  - { geometry: box.obj, segment: "
+     "seat_pan, attach: sled }\n",
+     "scene.yaml:4: objects entry at line 4: attach and segment exclude each other"},
     {"object_misspelt",
      "poses: poses.csv\noccupant: occupant.yaml\nobjects:\n  - geometry: box.obj\n    postion: [0, "
      "0, 0]\n",

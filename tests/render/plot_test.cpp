@@ -164,6 +164,25 @@ struct SvgCheck {
   int elements = 0;
 };
 
+// A panel's plots share their time axis: a load in thousands of pounds (tick labels of four
+// characters) above a deformation in tens of thousandths of an inch (six) start and end their
+// axes on the same pixels once aligned, so a cursor at t stands in the same column in both.
+TEST(Plot, StackedPlotsAlignedShareTheirTimeAxis) {
+  Plot load = HeadPlot(), small = HeadPlot();
+  for (double& v : load.series[0].y) v *= 25;     // up to 2000
+  for (double& v : small.series[0].y) v *= 3e-5;  // up to 0.0024
+  const std::vector<PlotArea> areas = StackAreas({0, 0, 400, 400}, 2, 8);
+  const PlotFrame a0 = LayoutPlot(load, areas[0]), b0 = LayoutPlot(small, areas[1]);
+  ASSERT_GT(b0.axes.x, a0.axes.x + 1) << "the wider tick labels need the wider margin";
+  std::vector<Plot> plots{load, small};
+  AlignStacked(&plots, areas, PlotStyle{});
+  const PlotFrame a = LayoutPlot(plots[0], areas[0]), b = LayoutPlot(plots[1], areas[1]);
+  EXPECT_DOUBLE_EQ(a.axes.x, b0.axes.x);  // the widest margin is kept
+  EXPECT_DOUBLE_EQ(b.axes.x, a.axes.x);
+  EXPECT_DOUBLE_EQ(b.axes.width, a.axes.width);
+  EXPECT_DOUBLE_EQ(a.X(0.015), b.X(0.015));
+}
+
 TEST(Plot, SvgIsWellFormedXml) {
   const std::string svg = PlotDocument({HeadPlot(), HeadPlot()}, 480, 360, PlotFormat::kSvg);
   SvgCheck check;

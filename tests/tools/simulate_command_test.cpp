@@ -15,6 +15,7 @@
 #include "io/pose_csv.hpp"
 #include "io/scene.hpp"
 #include "io/sim_config.hpp"
+#include "pipeline/render_setup.hpp"
 #include "tests/image_support.hpp"
 #include "tests/test_support.hpp"
 #include "tests/tools/cli_runner.hpp"
@@ -105,6 +106,56 @@ std::string Text(const std::string& json, std::initializer_list<const char*> pat
 
 // --iso-mme: the channels as an ISO/TS 13499 folder that the criteria read as they read
 // channels.csv (same results to the CSV's 6 digits), under the occupant's codes.
+// An energy-absorbing seat is drawn stroking: the scene draws the seat in its parts, the pan
+// and back riding the run's seat_pan body, the frame on the sled; the drawn pan has moved by
+// the recorded stroke (channel seat_stroke, the absorber's coordinate) at every instant, and
+// the panel plots the stroke and the lumbar column's deformation.
+TEST(CliSimulate, AStrokingSeatIsDrawnWhereItsStrokeSays) {
+  const fs::path dir = test::ScratchDir("cli_simulate_ea_seat") / "run";
+  const Result r = Cli(
+      {"simulate", test::SourcePath("assets/runs/validation/v2-blackhawk-ea-seat.yaml").string(),
+       "-o", dir.string(), "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const pipeline::LoadedScene scene = pipeline::LoadSceneFiles(dir / "scene.yaml");
+  EXPECT_TRUE(scene.warnings.empty()) << scene.warnings.front();  // seat_pan is drawn
+  const pipeline::RenderSetup setup = pipeline::PrepareRender(scene);
+  const render::Body *pan = nullptr, *frame = nullptr;
+  for (const render::Body& b : setup.model.bodies) {
+    if (b.name == "seat-pan") pan = &b;
+    if (b.name == "seat-frame") frame = &b;
+  }
+  ASSERT_TRUE(pan && frame);
+  EXPECT_EQ(pan->anchor, render::Anchor::kSegment);
+  EXPECT_EQ(pan->segment, "seat_pan");
+  EXPECT_EQ(frame->anchor, render::Anchor::kSled);
+  const ChannelTable channels = ReadChannelsCsv(dir / "channels.csv");
+  const Channel* stroke = channels.Find("seat_stroke");
+  ASSERT_NE(stroke, nullptr);
+  const Eigen::Vector3d rest = setup.model.BodyPose(*pan, 0, render::Frame::kSled).p;
+  double largest = 0;
+  for (const double t : {0.03, 0.05, 0.08, 0.12}) {
+    const std::size_t k = static_cast<std::size_t>(std::lround(t / 1e-4));
+    ASSERT_NEAR(channels.times()[k], t, 1e-9);
+    const double moved = (setup.model.BodyPose(*pan, t, render::Frame::kSled).p - rest).norm();
+    EXPECT_NEAR(moved, stroke->values[k], 2e-5) << t;  // the pose file's 0.1 um
+    largest = std::max(largest, moved);
+  }
+  EXPECT_GT(largest, 0.1) << "the seat strokes inches, not nothing";
+  ASSERT_EQ(setup.panel.size(), 4u);
+  EXPECT_EQ(setup.panel[3].series.at(0).label, "seat_stroke");
+  EXPECT_EQ(setup.panel[2].series.at(0).label, "lumbar_deformation");
+  // A segment the run does not have is refused at its line, with the nearest names.
+  std::string text = Slurp(dir / "scene.yaml");
+  text.replace(text.find("segment: seat_pan"), 17, "segment: seat_pen");
+  const fs::path bad = test::WriteFile(dir, "bad.yaml", text);
+  const Result refused = Cli({"still", bad.string(), "-o", (dir / "bad.png").string()});
+  EXPECT_EQ(refused.code, 1);
+  EXPECT_THAT(refused.err,
+              HasSubstr("bad.yaml:8: objects.segment: the run has no segment 'seat_pen'"));
+  EXPECT_THAT(refused.err, HasSubstr("(did you mean 'seat_pan'?)"));
+  EXPECT_FALSE(fs::exists(dir / "bad.png"));
+}
+
 TEST(CliSimulate, IsoMmeFolderGivesTheSameCriteriaAsTheChannelFile) {
   const auto dir = test::ScratchDir("cli_simulate_iso");
   const fs::path config =

@@ -448,7 +448,31 @@ dynamics::RunResult WriteRun(const dynamics::SimulationConfig& config, const std
         .Set("units", "in");
   };
   DocValue objects = DocValue::Array();
-  objects.Add(object("seat", a / "seats" / "seat.obj", "#6f7684"));
+  // A seat that moves (an energy-absorbing seat's stroking pan, a back breaking over) is drawn
+  // in its parts, each riding its structure body's pose (which moves it from where it stands
+  // at rest); a rigid seat is the one mesh.
+  const auto& bodies = r.structure_names;
+  const auto has = [&](const char* name) {
+    return std::find(bodies.begin(), bodies.end(), name) != bodies.end();
+  };
+  if (has("seat_pan") || has("seat_back")) {
+    auto part = [&](const char* name, const char* file, const char* segment) {
+      DocValue o =
+          DocValue::Object().Set("name", name).Set("geometry", (a / "seats" / file).string());
+      if (segment)
+        o.Set("segment", segment);
+      else
+        o.Set("attach", "sled");
+      o.Set("color", "#6f7684").Set("units", "in").Set("row", true);
+      return o;
+    };
+    const char* pan = has("seat_pan") ? "seat_pan" : nullptr;
+    objects.Add(part("seat-frame", "seat-frame.obj", nullptr));
+    objects.Add(part("seat-pan", "seat-pan.obj", pan));
+    objects.Add(part("seat-back", "seat-back.obj", has("seat_back") ? "seat_back" : pan));
+  } else {
+    objects.Add(object("seat", a / "seats" / "seat.obj", "#6f7684"));
+  }
   objects.Add(object("floor", a / "seats" / "floor.obj", "#c3c7cf"));
   if (config.front == dynamics::FrontKind::kBulkhead)
     objects.Add(object("bulkhead", a / "seats" / "bulkhead.obj", "#9aa1ad")
@@ -483,8 +507,11 @@ dynamics::RunResult WriteRun(const dynamics::SimulationConfig& config, const std
   SceneForces(config, run, &scene);
   // A panel of the head acceleration (HIC window shaded), the lumbar load and the lap belt
   // beside the view, a cursor at each frame's time.
+  // A stroking seat: its stroke and the lumbar column's axial deformation instead of the belt.
   DocValue plots = DocValue::Array({"head_ar", "lumbar_compression"});
-  if (run.FindChannel("lap_belt"))
+  if (run.FindChannel("seat_stroke") && run.FindChannel("lumbar_deformation"))
+    plots = DocValue::Array({"head_ar", "lumbar_compression", "lumbar_deformation", "seat_stroke"});
+  else if (run.FindChannel("lap_belt"))
     plots = DocValue::Array({"head_ar", "lumbar_compression", "lap_belt"});
   scene.Set("panel", DocValue::Object().Set("side", "right").Set("size", 0.36).Set("plots", plots));
   files.Add("scene.yaml", WriteYaml(scene, title + ": written by crashreel simulate"));
