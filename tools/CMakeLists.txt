@@ -43,3 +43,8 @@ target_link_libraries(crashreel-c3d-bench PRIVATE crashreel_io crashreel_warning
 # (also writes the LS-DYNA fuzz seeds and the README's example binout).
 add_executable(crashreel-lsdyna-bench bench/lsdyna_bench.cpp)
 target_link_libraries(crashreel-lsdyna-bench PRIVATE crashreel_io crashreel_warnings)
+
+# A 1000-frame OpenSim movie at 720p against the same meshes and poses as a native scene:
+# `build/crashreel-opensim-bench` (issue 15).
+add_executable(crashreel-opensim-bench bench/opensim_bench.cpp)
+target_link_libraries(crashreel-opensim-bench PRIVATE crashreel_pipeline crashreel_io crashreel_warnings)
