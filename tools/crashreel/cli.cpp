@@ -1,10 +1,12 @@
 #include "tools/crashreel/cli.hpp"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -390,6 +392,23 @@ int Still(const Arguments& a, std::ostream& out, std::ostream& err) {
 
 }  // namespace
 
+// The drawing below the encoder: this thread, and llvmpipe's rasteriser threads that the GL
+// context made after this inherits the setting from, run 5 nice levels below the encoder's
+// thread (made by the sink, before). On two cores the encoder (x264, one thread) and the two
+// rasterisers compete; given equal shares x264 falls behind, the frame queue fills and a core
+// idles while the drawing waits for it. With x264 served first it keeps one core and the drawing
+// takes the rest. Job A (1280x720, 300 frames), 4 alternating rounds on a shared machine: median
+// 6.56 s at the same level, 5.80 / 5.85 / 5.85 s at 3 / 5 / 8 levels below (CPU 9.5 -> 8.9 s).
+// Linux keeps a nice value per thread; lowering it back needs privilege, so the rest of the
+// command (the demo's stills) stays there, which costs nothing on its own.
+static void YieldToTheEncoder() {
+  constexpr int kDrawingBelowEncoder = 5;
+  const auto self = static_cast<id_t>(gettid());
+  errno = 0;
+  const int now = getpriority(PRIO_PROCESS, self);
+  if (errno == 0) setpriority(PRIO_PROCESS, self, std::min(19, now + kDrawingBelowEncoder));
+}
+
 // `shown` is the name printed for `output` (the demo renders into a staging folder).
 void RenderMovie(const LoadedScene& scene, const RenderSetup& setup, const Timeline& timeline,
                  const std::string& output, const std::string& shown, std::ostream& out,
@@ -401,6 +420,7 @@ void RenderMovie(const LoadedScene& scene, const RenderSetup& setup, const Timel
   settings.crf = scene.spec.output.crf;
   settings.preset = scene.spec.output.preset;
   auto sink = OpenFrameSink(output, settings);
+  YieldToTheEncoder();
   FrameRenderer renderer(setup);
   const std::int64_t n = timeline.FrameCount();
   const auto started = std::chrono::steady_clock::now();
