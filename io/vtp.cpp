@@ -7,6 +7,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -435,10 +436,14 @@ VtpData ParseVtp(std::string_view text, const std::string& file) {
         throw Error(file, array->GetLineNum(),
                     "the Points DataArray needs NumberOfComponents=\"3\"");
       const std::vector<double> v = reader.Values(*array);
-      if (v.size() != static_cast<std::size_t>(n_points) * 3)
+      // Compared by division: NumberOfPoints may be any int64, three times it need not be one.
+      if (v.size() % 3 != 0 || v.size() / 3 != static_cast<std::uint64_t>(n_points))
         throw Error(file, array->GetLineNum(),
-                    "Points holds " + std::to_string(v.size()) + " numbers; NumberOfPoints=" +
-                        std::to_string(n_points) + " needs " + std::to_string(n_points * 3));
+                    "Points holds " + std::to_string(v.size()) +
+                        " numbers; NumberOfPoints=" + std::to_string(n_points) + " needs " +
+                        (n_points <= std::numeric_limits<std::int64_t>::max() / 3
+                             ? std::to_string(n_points * 3)
+                             : "three times as many"));
       for (std::size_t i = 0; i < v.size(); i += 3) {
         if (!std::isfinite(v[i]) || !std::isfinite(v[i + 1]) || !std::isfinite(v[i + 2]))
           throw Error(file, array->GetLineNum(),

@@ -180,6 +180,11 @@ TEST(Vtp, BadInputNamesFileAndLine) {
        "offsets has 1 entries; the piece says 2"},
       {"points_count", Ascii("0 0 0 1 0 0", "0 1 2", "3"),
        "Points holds 6 numbers; NumberOfPoints=3 needs 9"},
+      // Found by the fuzzer: three times the count overflowed int64 in this message.
+      {"points_count_huge",
+       Replace(Ascii("0 0 0 1 0 0", "0 1 2", "3"), "NumberOfPoints=\"3\"",
+               "NumberOfPoints=\"9223372036854775807\""),
+       "Points holds 6 numbers; NumberOfPoints=9223372036854775807 needs three times as many"},
       {"number", Ascii("0 0 0 1 0 x 0 1 0", "0 1 2", "3"), "DataArray: 'x' is not a number"},
       {"xml", Replace(Ascii(points, "0 1 2", "3"), "</Points>", "</Pionts>"),
        "XML: <Points> is closed by another element's end tag, or not at all"},
