@@ -223,10 +223,48 @@ CriteriaResult EvaluateCriteria(const Run& run, const CriteriaOptions& options) 
     }
     out.femurs = std::move(f);
   }
-  if (!out.head && !out.chest && !out.dri && !out.lumbar && !out.straps && !out.femurs)
+  if (const Channel* my = run.FindChannel("neck_upper_my");
+      my && my->quantity == Quantity::kMoment) {
+    NeckCriteria n;
+    n.moment = my;
+    auto force = [&](const char* name) -> const Channel* {
+      const Channel* c = run.FindChannel(name);
+      return c && c->quantity == Quantity::kForce ? c : nullptr;
+    };
+    n.axial = force("neck_upper_fz");
+    n.shear = force("neck_upper_fx");
+    n.cfc = cfc_of(600);
+    std::vector<const Channel*> used{my};
+    if (n.axial) used.push_back(n.axial);
+    if (n.shear) used.push_back(n.shear);
+    n.note = SourceFilterNote(used, n.cfc);
+    const std::vector<double> m = ForCriterion(*my, n.cfc);
+    n.flexion = MaxOf(my->times(), m, 1);
+    n.extension = MaxOf(my->times(), m, -1);
+    n.flexion.value = std::max(n.flexion.value, 0.0);
+    n.extension.value = std::max(n.extension.value, 0.0);
+    const double lb_ft = kPoundForce * kFoot;
+    n.flexion_pass = n.flexion.value <= kNeckFlexionToleranceLbFt * lb_ft;
+    n.extension_pass = n.extension.value <= kNeckExtensionToleranceLbFt * lb_ft;
+    if (n.axial) {
+      const std::vector<double> f = ForCriterion(*n.axial, n.cfc);
+      n.tension = MaxOf(n.axial->times(), f, 1);
+      n.compression = MaxOf(n.axial->times(), f, -1);
+      n.tension.value = std::max(n.tension.value, 0.0);
+      n.compression.value = std::max(n.compression.value, 0.0);
+    }
+    if (n.shear) {
+      std::vector<double> f = ForCriterion(*n.shear, n.cfc);
+      for (double& v : f) v = std::abs(v);
+      n.shear_peak = MaxOf(n.shear->times(), f, 1);
+    }
+    out.neck = n;
+  }
+  if (!out.head && !out.chest && !out.dri && !out.lumbar && !out.straps && !out.femurs && !out.neck)
     throw Error(run.source, 0,
                 "no channel allows a criterion (expected head_ax/ay/az or chest_ax/ay/az "
-                "accelerations, pelvis_az or seat_az, lumbar_fz, torso_strap*, femur*_fz forces)");
+                "accelerations, pelvis_az or seat_az, lumbar_fz, torso_strap*, femur*_fz forces, "
+                "neck_upper_my)");
   out.checks = FarChecks(out.far);
   return out;
 }

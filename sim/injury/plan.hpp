@@ -117,6 +117,27 @@ struct FemurCriteria {
   std::string note;
 };
 
+/// The upper neck (neck_upper_my, with neck_upper_fz and _fx when present; CFC 600): peak
+/// flexion and extension moments (SAE J211: flexion +My), axial tension and compression, shear;
+/// the moments against the tolerances the seed report's conclusions give (FAA 1993 SOM-LA/TA
+/// report: 144 lb·ft flexion, 42 lb·ft extension before injury). Not FAR 25.562 limits: the
+/// rule has none for the neck, so they are reported beside the FAR checks, not in them.
+struct NeckCriteria {
+  const Channel* moment = nullptr;
+  const Channel* axial = nullptr;  ///< may be null
+  const Channel* shear = nullptr;  ///< may be null
+  int cfc = 0;
+  std::string note;
+  Peak flexion, extension;    ///< N·m, both >= 0
+  Peak tension, compression;  ///< N, >= 0 (axial given)
+  Peak shear_peak;            ///< N, |Fx| (shear given)
+  bool flexion_pass = true, extension_pass = true;
+};
+
+/// N·m: the seed report's neck moment tolerances (its conclusions), 144 and 42 lb·ft.
+inline constexpr double kNeckFlexionToleranceLbFt = 144;
+inline constexpr double kNeckExtensionToleranceLbFt = 42;
+
 struct CriteriaResult {
   std::optional<HeadCriteria> head;
   std::optional<ChestCriteria> chest;
@@ -124,6 +145,7 @@ struct CriteriaResult {
   std::optional<LumbarCriteria> lumbar;
   std::optional<StrapCriteria> straps;
   std::optional<FemurCriteria> femurs;
+  std::optional<NeckCriteria> neck;
   FarMeasures far;
   std::vector<FarCheck> checks;
 };

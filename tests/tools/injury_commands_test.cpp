@@ -94,6 +94,38 @@ TEST_F(InjuryCli, Criteria) {
   EXPECT_FALSE(json.Find("far")->Find("pass")->AsBool());
 }
 
+// The upper neck: a flexion moment of 150 lb·ft then an extension of 30 lb·ft (half sines,
+// in in·lb as simulate writes them), checked against the seed report's 144 and 42 lb·ft.
+TEST_F(InjuryCli, NeckMomentsAgainstTheSeedReportsTolerances) {
+  std::string csv = "time_s,neck_upper_my_inlb,neck_upper_fz_N,neck_upper_fx_lb\n";
+  for (int k = 0; k <= 1000; ++k) {
+    const double t = k * 1e-4;
+    const double my = t < 0.05 ? 1800 * std::sin(20 * kPi * t) : 360 * std::sin(20 * kPi * t);
+    char line[200];
+    std::snprintf(line, sizeof line, "%.4f,%.9f,%.9f,%.9f\n", t, my, 500 * std::cos(20 * kPi * t),
+                  -40 * std::sin(10 * kPi * t));
+    csv += line;
+  }
+  const std::string file = test::WriteFile(dir_, "neck.csv", csv).string();
+  Result r = Cli({"criteria", file, "--no-filter"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("flexion moment           150.0 lb·ft (203 N·m) at 0.02500 s; "
+                               "> 144 lb·ft  FAIL"));
+  EXPECT_THAT(r.out, HasSubstr("extension moment         30.0 lb·ft (41 N·m) at 0.07500 s; "
+                               "<= 42 lb·ft  pass"));
+  EXPECT_THAT(r.out, HasSubstr("tension                  112.4 lb at 0.00000 s"));  // 500 N
+  EXPECT_THAT(r.out, HasSubstr("shear                    40.0 lb at 0.05000 s"));
+  r = Cli({"criteria", file, "--no-filter", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const DocValue json = ParseJson(r.out, "stdout");
+  const DocValue* neck = json.Find("neck");
+  ASSERT_NE(neck, nullptr);
+  EXPECT_NEAR(neck->Find("flexion")->Find("lb_ft")->AsNumber(), 150, 1e-6);
+  EXPECT_FALSE(neck->Find("flexion")->Find("pass")->AsBool());
+  EXPECT_NEAR(neck->Find("extension")->Find("lb_ft")->AsNumber(), 30, 1e-6);
+  EXPECT_TRUE(neck->Find("extension")->Find("pass")->AsBool());
+}
+
 TEST_F(InjuryCli, PaddingTables) {
   Result r = Cli({"padding", "--speeds", "10:30:10ft/s", "--mass", "10lb"});
   ASSERT_EQ(r.code, 0) << r.err;

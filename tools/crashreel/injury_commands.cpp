@@ -368,6 +368,43 @@ int CriteriaCommand(const Arguments& a, std::ostream& out, std::ostream& err) {
     report.Member("compression_lb", peaks);
   }
 
+  if (const auto& n = result.neck) {
+    std::vector<const Channel*> channels{n->moment};
+    if (n->axial) channels.push_back(n->axial);
+    if (n->shear) channels.push_back(n->shear);
+    report.Section("upper neck: " + ChannelLabels(channels) + " (flexion = +My, tension = +Fz), " +
+                       cfc_text(600, n->note),
+                   "neck");
+    const double lb_ft = kPoundForce * kFoot;
+    auto moment = [&](const char* label, const char* key, const Peak& p, double tolerance,
+                      bool pass) {
+      report.Line(label, Num(p.value / lb_ft, "%.1f") + " lb·ft (" + Num(p.value, "%.0f") +
+                             " N·m) at " + Num(p.time, "%.5f") + " s; " + (pass ? "<= " : "> ") +
+                             Num(tolerance, "%g") + " lb·ft  " + (pass ? "pass" : "FAIL"));
+      report.Member(key, DocValue::Object()
+                             .Set("lb_ft", p.value / lb_ft)
+                             .Set("t", p.time)
+                             .Set("tolerance_lb_ft", tolerance)
+                             .Set("pass", pass));
+    };
+    moment("flexion moment", "flexion", n->flexion, kNeckFlexionToleranceLbFt, n->flexion_pass);
+    moment("extension moment", "extension", n->extension, kNeckExtensionToleranceLbFt,
+           n->extension_pass);
+    if (n->axial) {
+      report.Line("tension", Lb(n->tension.value) + " at " + Num(n->tension.time, "%.5f") + " s");
+      report.Line("compression",
+                  Lb(n->compression.value) + " at " + Num(n->compression.time, "%.5f") + " s");
+      report.Member("tension_lb", n->tension.value / kPoundForce);
+      report.Member("compression_lb", n->compression.value / kPoundForce);
+    }
+    if (n->shear) {
+      report.Line("shear",
+                  Lb(n->shear_peak.value) + " at " + Num(n->shear_peak.time, "%.5f") + " s");
+      report.Member("shear_lb", n->shear_peak.value / kPoundForce);
+    }
+    report.Line("tolerances", "the seed report's (FAA 1993, SOM-LA/TA), not FAR limits");
+  }
+
   if (!result.checks.empty()) {
     bool pass = true;
     DocValue list = DocValue::Array();

@@ -22,6 +22,7 @@
 #include "sim/injury/criteria.hpp"
 #include "sim/injury/far.hpp"
 #include "sim/injury/hic.hpp"
+#include "sim/injury/plan.hpp"
 #include "sim/kinematics/error.hpp"
 #include "tools/crashreel/cli.hpp"
 
@@ -127,6 +128,10 @@ const std::vector<std::string>& SummaryFigures() {
                                                    "far.hic",
                                                    "far.lumbar_compression",
                                                    "far.upper_torso_strap",
+                                                   "neck.flexion_lb_ft",
+                                                   "neck.extension_lb_ft",
+                                                   "neck.flexion_pass",
+                                                   "neck.extension_pass",
                                                    "max_head_excursion_in",
                                                    "head_strike.t",
                                                    "head_strike.speed_ft_s",
@@ -389,6 +394,27 @@ dynamics::RunResult WriteRun(const dynamics::SimulationConfig& config, const std
     const double t0 = std::min(r.head_strike.time, t1 - 2e-4);
     far.hic = injury::Hic(t, head, injury::HicOptions{injury::kUnlimitedWindow, t0, t1}).hic;
   }
+  // The upper neck's moment peaks against the seed report's tolerances (not FAR limits).
+  DocValue neck(nullptr);
+  if (const Channel* my = r.Find("neck_upper_my")) {
+    for (double v : my->In("ftlb")) {
+      s.neck_flexion_lb_ft = std::max(s.neck_flexion_lb_ft, v);
+      s.neck_extension_lb_ft = std::max(s.neck_extension_lb_ft, -v);
+    }
+    const bool flexion = s.neck_flexion_lb_ft <= injury::kNeckFlexionToleranceLbFt;
+    const bool extension = s.neck_extension_lb_ft <= injury::kNeckExtensionToleranceLbFt;
+    s.neck_text = "  neck flexion " + Num(s.neck_flexion_lb_ft, "%.1f") + " lb·ft" +
+                  (flexion ? " <= " : " > ") + Num(injury::kNeckFlexionToleranceLbFt, "%g") +
+                  (flexion ? "  pass" : "  FAIL") + ", extension " +
+                  Num(s.neck_extension_lb_ft, "%.1f") + " lb·ft" + (extension ? " <= " : " > ") +
+                  Num(injury::kNeckExtensionToleranceLbFt, "%g") +
+                  (extension ? "  pass" : "  FAIL") + " (the seed report's tolerances)\n";
+    neck = DocValue::Object()
+               .Set("flexion_lb_ft", Sig(s.neck_flexion_lb_ft))
+               .Set("extension_lb_ft", Sig(s.neck_extension_lb_ft))
+               .Set("flexion_pass", flexion)
+               .Set("extension_pass", extension);
+  }
   far.lumbar_compression_lb = s.lumbar_compression_lb;
   if (r.Find("torso_strap")) far.strap_tension_lb.push_back(s.shoulder_belt_peak_lb);
   DocValue checks = DocValue::Array();
@@ -426,6 +452,7 @@ dynamics::RunResult WriteRun(const dynamics::SimulationConfig& config, const std
                             .Set("shoulder_belt_lb", Sig(s.shoulder_belt_peak_lb))
                             .Set("lumbar_compression_lb", Sig(s.lumbar_compression_lb)))
           .Set("far", DocValue::Object().Set("pass", s.far_pass).Set("checks", checks))
+          .Set("neck", neck)
           .Set("max_head_excursion_in", Sig(r.head_excursion / kInch))
           .Set("head_strike", r.head_strike.happened
                                   ? ContactJson(r.head_strike)
@@ -584,7 +611,7 @@ int SimulateCommand(const Arguments& a, std::ostream& out, std::ostream& err,
     out << "  head meets the knees at " << Num(r.head_knee.time * 1000, "%.1f") << " ms, "
         << Num(r.head_knee.speed / (12 * kInch), "%.1f") << " ft/s\n";
   if (!r.head_strike.happened) out << "  no head strike on structure: HIC not checked\n";
-  out << "  FAR " << (s.far_pass ? "pass" : "FAIL") << "\n" << s.far_text;
+  out << "  FAR " << (s.far_pass ? "pass" : "FAIL") << "\n" << s.far_text << s.neck_text;
   out << "  energy residual " << Num(r.energy_error * 100, "%.2f") << " % of peak KE\n";
   return 0;
 }

@@ -32,6 +32,10 @@ struct RunSummary {
   double lap_belt_peak_lb = 0, shoulder_belt_peak_lb = 0, lumbar_compression_lb = 0;
   bool far_pass = true;
   std::string far_text;  ///< one line per check
+  /// Upper-neck moment peaks (lb·ft) against the seed report's tolerances (not FAR limits);
+  /// neck_text is their summary line, empty when the run has no neck_upper_my.
+  double neck_flexion_lb_ft = 0, neck_extension_lb_ft = 0;
+  std::string neck_text;
   std::vector<std::string> warnings;
   std::string json;
   std::filesystem::path iso_mme;  ///< the .mme written with --iso-mme, else empty
