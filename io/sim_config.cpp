@@ -228,6 +228,12 @@ void ReadBreakover(const ConfigReader& r, const YAML::Node& node, const std::str
               if (key == "Iyy_lb_s2_in") b->inertia = r.Positive(v, k) * kSlugInch2;
             });
   if (!has_torque) r.Fail(node, where + " needs torque_in_lb (the breakover torque)");
+  // Without mass the back's coordinate has no inertia and the solver holds it still: a back
+  // that cannot move, whatever the torque (found drawing one).
+  if (!(b->mass > 0))
+    r.Fail(node, where +
+                     " needs weight_lb (a massless back cannot turn; centre_in and Iyy_lb_s2_in "
+                     "place its mass)");
 }
 
 void ReadSeat(const ConfigReader& r, const YAML::Node& node, SimulationConfig* c) {

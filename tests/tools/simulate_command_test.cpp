@@ -156,6 +156,54 @@ TEST(CliSimulate, AStrokingSeatIsDrawnWhereItsStrokeSays) {
   EXPECT_FALSE(fs::exists(dir / "bad.png"));
 }
 
+// A seat back ahead that can break over is drawn on its own body: one row pitch ahead at rest,
+// turned as the run's seat_ahead_back_rotation says at every instant; the row ahead's copy
+// (seat2) holds the frame and pan only, so the back is not drawn twice.
+TEST(CliSimulate, ABreakingOverBackAheadIsDrawnOnItsBody) {
+  const fs::path dir = test::ScratchDir("cli_simulate_ahead_breakover");
+  const fs::path config = test::WriteFile(
+      dir, "breakover.yaml",
+      Slurp(test::SourcePath("assets/runs/far25-562-test2.yaml")) +
+          "ahead:\n  kind: seat\n  row_pitch_in: 35\n  breakover: { torque_in_lb: 3000, "
+          "weight_lb: 10, centre_in: [-3.4, -27.8], Iyy_lb_s2_in: 0.5 }\n");
+  const Result r = Cli({"simulate", config.string(), "-o", (dir / "run").string(), "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const pipeline::RenderSetup setup =
+      pipeline::PrepareRender(pipeline::LoadSceneFiles(dir / "run" / "scene.yaml"));
+  const render::Body* back = nullptr;
+  int backs = 0;
+  for (const render::Body& b : setup.model.bodies) {
+    if (b.name == "seat-back-ahead") back = &b;
+    if (b.name.rfind("seat-back", 0) == 0) ++backs;
+  }
+  ASSERT_NE(back, nullptr);
+  EXPECT_EQ(backs, 2) << "this row's back and the one ahead, no copy of ours";
+  EXPECT_EQ(back->segment, "seat_ahead_back");
+  EXPECT_TRUE(setup.model.BodyPose(*back, 0, render::Frame::kSled)
+                  .p.isApprox(Eigen::Vector3d(35 * kInch, 0, 0), 1e-9));
+  const ChannelTable channels = ReadChannelsCsv(dir / "run" / "channels.csv");
+  const Channel* rotation = channels.Find("seat_ahead_back_rotation");
+  ASSERT_NE(rotation, nullptr);
+  double folded = 0;
+  for (const double t : {0.05, 0.12, 0.15, 0.2}) {
+    const std::size_t k = static_cast<std::size_t>(std::lround(t / 1e-4));
+    const Eigen::AngleAxisd turned(setup.model.BodyPose(*back, t, render::Frame::kSled).q);
+    EXPECT_NEAR(turned.angle(), std::abs(rotation->values[k]), 1e-6) << t;
+    folded = std::max(folded, std::abs(rotation->values[k]));
+  }
+  EXPECT_GT(folded, 5 * kDegToRad) << "struck from behind, the back folds forward";
+  // A back without weight could not turn: refused, at its line.
+  const fs::path massless = test::WriteFile(
+      dir, "massless.yaml",
+      Slurp(test::SourcePath("assets/runs/far25-562-test2.yaml")) +
+          "ahead:\n  kind: seat\n  row_pitch_in: 35\n  breakover: { torque_in_lb: 3000 }\n");
+  const Result refused =
+      Cli({"simulate", massless.string(), "-o", (dir / "massless").string(), "--quiet"});
+  EXPECT_EQ(refused.code, 1);
+  EXPECT_THAT(refused.err, HasSubstr("ahead breakover needs weight_lb"));
+  EXPECT_FALSE(fs::exists(dir / "massless" / "poses.csv"));
+}
+
 TEST(CliSimulate, IsoMmeFolderGivesTheSameCriteriaAsTheChannelFile) {
   const auto dir = test::ScratchDir("cli_simulate_iso");
   const fs::path config =

@@ -482,21 +482,28 @@ dynamics::RunResult WriteRun(const dynamics::SimulationConfig& config, const std
   const auto has = [&](const char* name) {
     return std::find(bodies.begin(), bodies.end(), name) != bodies.end();
   };
-  if (has("seat_pan") || has("seat_back")) {
-    auto part = [&](const char* name, const char* file, const char* segment) {
+  const bool ahead_moves = has("seat_ahead_back");
+  if (has("seat_pan") || has("seat_back") || ahead_moves) {
+    auto part = [&](const char* name, const char* file, const char* segment, bool row) {
       DocValue o =
           DocValue::Object().Set("name", name).Set("geometry", (a / "seats" / file).string());
       if (segment)
         o.Set("segment", segment);
       else
         o.Set("attach", "sled");
-      o.Set("color", "#6f7684").Set("units", "in").Set("row", true);
+      o.Set("color", "#6f7684").Set("units", "in").Set("row", row);
       return o;
     };
     const char* pan = has("seat_pan") ? "seat_pan" : nullptr;
-    objects.Add(part("seat-frame", "seat-frame.obj", nullptr));
-    objects.Add(part("seat-pan", "seat-pan.obj", pan));
-    objects.Add(part("seat-back", "seat-back.obj", has("seat_back") ? "seat_back" : pan));
+    objects.Add(part("seat-frame", "seat-frame.obj", nullptr, true));
+    objects.Add(part("seat-pan", "seat-pan.obj", pan, true));
+    // The row ahead (seat2) copies the frame and the pan at rest; a back ahead that breaks over
+    // is drawn on its own body, one row pitch ahead.
+    objects.Add(
+        part("seat-back", "seat-back.obj", has("seat_back") ? "seat_back" : pan, !ahead_moves));
+    if (ahead_moves)
+      objects.Add(part("seat-back-ahead", "seat-back.obj", "seat_ahead_back", false)
+                      .Set("position", DocValue::Array({Sig(config.row_pitch / kInch), 0, 0})));
   } else {
     objects.Add(object("seat", a / "seats" / "seat.obj", "#6f7684"));
   }
