@@ -141,6 +141,11 @@ TEST(CliSimulate, AStrokingSeatIsDrawnWhereItsStrokeSays) {
     largest = std::max(largest, moved);
   }
   EXPECT_GT(largest, 0.1) << "the seat strokes inches, not nothing";
+  // info says what each part rides.
+  const Result info = Cli({"info", (dir / "scene.yaml").string()});
+  ASSERT_EQ(info.code, 0) << info.err;
+  EXPECT_THAT(info.out, HasSubstr("  seat-frame (sled) seat-frame.obj\n"));
+  EXPECT_THAT(info.out, HasSubstr("  seat-pan (on segment seat_pan) seat-pan.obj\n"));
   ASSERT_EQ(setup.panel.size(), 4u);
   EXPECT_EQ(setup.panel[3].series.at(0).label, "seat_stroke");
   EXPECT_EQ(setup.panel[2].series.at(0).label, "lumbar_deformation");

@@ -502,8 +502,11 @@ int Info(const Arguments& a, std::ostream& out, std::ostream& err) {
         << FormatTime(scene.model.sled->Range().end) << " s\n";
   else
     out << "sled      none (the sled frame stands still)\n";
-  out << "occupant  " << s.occupant.file.string() << ": " << s.occupant.segments.size()
-      << " segments\n";
+  if (s.occupant.file.empty())
+    out << "occupant  none (the geometry below comes from the model, deck or objects)\n";
+  else
+    out << "occupant  " << s.occupant.file.string() << ": " << s.occupant.segments.size()
+        << " segments\n";
   std::size_t triangles = 0;
   for (const GeometryInfo& g : scene.geometry) {
     char line[400];
@@ -519,8 +522,11 @@ int Info(const Arguments& a, std::ostream& out, std::ostream& err) {
   }
   out << "objects   " << s.objects.size() << "\n";
   for (const ObjectSpec& o : s.objects)
-    out << "  " << o.name << " (" << (o.attach == Attach::kGround ? "ground" : "sled") << ") "
-        << o.geometry.filename().string() << "\n";
+    out << "  " << o.name << " ("
+        << (!o.segment.empty()            ? "on segment " + o.segment
+            : o.attach == Attach::kGround ? std::string("ground")
+                                          : std::string("sled"))
+        << ") " << o.geometry.filename().string() << "\n";
   if (s.seat2) {
     char line[120];
     std::snprintf(line, sizeof line, "seat2     a second seat row %.3f m (%g %s) ahead\n",
