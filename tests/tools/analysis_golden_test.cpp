@@ -74,27 +74,32 @@ Image Still(const fs::path& scene, const char* time, const char* size) {
   return ReadPng(png);
 }
 
-// Pixels of a red hue (red well above green, green and blue alike): the tensioned belt, the
-// trace and its anti-aliased edge; not the dummy's gold, the grey seat or the white ground.
-int CountRed(const Image& image) {
+// Pixels for which `hue` holds.
+template <class Hue>
+int CountPixels(const Image& image, Hue hue) {
   int n = 0;
   for (int y = 0; y < image.height; ++y)
-    for (int x = 0; x < image.width; ++x) {
-      const std::uint8_t* p = image.Pixel(x, y);
-      n += p[0] - p[1] > 60 && std::abs(p[1] - p[2]) < 40;
-    }
+    for (int x = 0; x < image.width; ++x) n += hue(image.Pixel(x, y));
   return n;
 }
 
-// Pixels of a blue hue: the ghost's blue blended over whatever lies behind it.
+// A red hue (red well above green, green and blue alike): the tensioned belt, the trace and its
+// anti-aliased edge; not the dummy's gold, the grey seat or the white ground.
+int CountRed(const Image& image) {
+  return CountPixels(
+      image, [](const std::uint8_t* p) { return p[0] - p[1] > 60 && std::abs(p[1] - p[2]) < 40; });
+}
+
+// A blue hue: the ghost's blue blended over whatever lies behind it.
 int CountBlue(const Image& image) {
-  int n = 0;
-  for (int y = 0; y < image.height; ++y)
-    for (int x = 0; x < image.width; ++x) {
-      const std::uint8_t* p = image.Pixel(x, y);
-      n += p[2] - p[0] > 50 && p[2] - p[1] > 20;
-    }
-  return n;
+  return CountPixels(image,
+                     [](const std::uint8_t* p) { return p[2] - p[0] > 50 && p[2] - p[1] > 20; });
+}
+
+// The same view with no analysis layer: what a layer's colour count is checked against.
+Image BareView(const std::string& camera, const char* time, const std::string& name) {
+  return Still(SceneOf(Test2(), kLayers, camera + "overlay: { time: false }\n", name), time,
+               "400x300");
 }
 
 constexpr test::Tolerance kTolerance{8, 0.01};
@@ -105,11 +110,8 @@ TEST(AnalysisGolden, BeltInTheIsoView) {
       Test2(), {"traces", "forces", "force_scale", "panel", "camera", "overlay"},
       "camera: { preset: iso, projection: ortho, zoom: 1.6 }\noverlay: { time: false }\n", "belt");
   const Image image = Still(scene, "0.1", "400x300");
-  const Image bare = Still(SceneOf(Test2(), kLayers,
-                                   "camera: { preset: iso, projection: ortho, zoom: 1.6 }\n"
-                                   "overlay: { time: false }\n",
-                                   "belt_bare"),
-                           "0.1", "400x300");
+  const Image bare =
+      BareView("camera: { preset: iso, projection: ortho, zoom: 1.6 }\n", "0.1", "belt_bare");
   EXPECT_GT(CountRed(image), 200) << "the tensioned belt, red-brown";
   EXPECT_LT(CountRed(bare), 20) << "nothing else in the view is red";
   EXPECT_EQ(test::MatchesBaseline(image, "analysis_belt", kTolerance), "");
@@ -120,11 +122,7 @@ TEST(AnalysisGolden, HeadTraceInTheSideView) {
       SceneOf(Test2(), {"belts", "forces", "force_scale", "panel", "camera", "overlay"},
               "camera: { preset: side, projection: ortho }\noverlay: { time: false }\n", "trace");
   const Image image = Still(scene, "0.2", "400x300");
-  const Image bare = Still(SceneOf(Test2(), kLayers,
-                                   "camera: { preset: side, projection: ortho }\n"
-                                   "overlay: { time: false }\n",
-                                   "trace_bare"),
-                           "0.2", "400x300");
+  const Image bare = BareView("camera: { preset: side, projection: ortho }\n", "0.2", "trace_bare");
   EXPECT_GT(CountRed(image), 200) << "the head path's red line";
   EXPECT_LT(CountRed(bare), 20) << "nothing else in the view is red";
   EXPECT_EQ(test::MatchesBaseline(image, "analysis_trace", kTolerance), "");
@@ -150,11 +148,8 @@ TEST(AnalysisGolden, GhostOfTheBulkheadRun) {
               "ghost");
   const Image image = Still(scene, "0.12", "400x300");
   EXPECT_GT(CountBlue(image), 1000) << "the translucent blue ghost";
-  const Image bare = Still(SceneOf(Test2(), kLayers,
-                                   "camera: { preset: side, projection: ortho }\n"
-                                   "overlay: { time: false }\n",
-                                   "ghost_bare"),
-                           "0.12", "400x300");
+  const Image bare =
+      BareView("camera: { preset: side, projection: ortho }\n", "0.12", "ghost_bare");
   EXPECT_LT(CountBlue(bare), 20) << "nothing else in the view is blue";
   EXPECT_EQ(test::MatchesBaseline(image, "analysis_ghost", kTolerance), "");
 }
