@@ -134,6 +134,7 @@ class PngSequenceSink final : public FrameSink {
     pipeline_->Push({frames_, std::move(frame)});
     ++frames_;
   }
+  Image TakeSpare() override { return pipeline_ ? pipeline_->TakeSpare() : Image{}; }
 
   void Finish() override {
     CRASHREEL_ASSERT(!finished_ && pipeline_);
@@ -245,6 +246,18 @@ const internal::VideoModuleApi& VideoModule(const fs::path& what) {
       "the movie module is missing (looked for " + tried + "); build it with: cmake --build build");
 }
 
+}  // namespace
+
+void PreloadVideoModule() {
+  try {
+    VideoModule("");
+  } catch (const Error&) {
+    // Left for OpenFrameSink, which reports it naming the movie.
+  }
+}
+
+namespace {
+
 // The module's sink writes a temporary file that this sink renames when the movie is complete:
 // a failed or interrupted run leaves nothing under the requested name.
 class MovieFile final : public FrameSink {
@@ -255,6 +268,7 @@ class MovieFile final : public FrameSink {
                                           container.faststart);
   }
   void Write(Image frame) override { sink_->Write(std::move(frame)); }
+  Image TakeSpare() override { return sink_->TakeSpare(); }
   void Finish() override {
     sink_->Finish();
     file_.Commit();

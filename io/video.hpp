@@ -37,6 +37,9 @@ class FrameSink {
   /// Queues an RGBA frame of exactly width x height (anything else is a programmer error and
   /// aborts). Blocks while the queue is full. Rethrows an error of the background thread.
   virtual void Write(Image frame) = 0;
+  /// A frame the sink has finished with, to draw the next one over (its pixels are stale and
+  /// its size that of the frames written), or an empty Image when none is free yet.
+  virtual Image TakeSpare() { return {}; }
   /// Drains the queue, flushes the encoder, writes the trailer and renames the output(s) to the
   /// final name(s). Throws crashreel::Error on failure. Call at most once.
   virtual void Finish() = 0;
@@ -57,6 +60,11 @@ class FrameSink {
 /// an unknown preset or a missing encoder.
 std::unique_ptr<FrameSink> OpenFrameSink(const std::filesystem::path& output,
                                          const VideoSettings& settings);
+
+/// Loads the movie module (libav, about 50 ms of dynamic loading) ahead of the first
+/// OpenFrameSink, from any thread, so that a command can do it while it loads its scene; a
+/// failure is left for OpenFrameSink to report.
+void PreloadVideoModule();
 
 /// A whole video file decoded into memory.
 struct DecodedVideo {

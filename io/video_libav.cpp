@@ -235,6 +235,7 @@ class VideoSink final : public FrameSink {
     pipeline_->Push({frames_, std::move(frame)});
     ++frames_;
   }
+  Image TakeSpare() override { return pipeline_ ? pipeline_->TakeSpare() : Image{}; }
 
   void Finish() override {
     CRASHREEL_ASSERT(!finished_ && pipeline_);

@@ -70,6 +70,16 @@ class Pipeline {
     not_empty_.notify_one();
   }
 
+  // A frame a worker is done with (its pixels are stale), or an empty image: drawing over it
+  // spares a fresh buffer's zeroing (3.7 MB at 720p) each frame.
+  Image TakeSpare() {
+    std::lock_guard lock(mutex_);
+    if (spares_.empty()) return {};
+    Image spare = std::move(spares_.back());
+    spares_.pop_back();
+    return spare;
+  }
+
   // Lets the workers finish every queued frame, joins them, rethrows the first worker error.
   void Drain() {
     {
@@ -93,6 +103,10 @@ class Pipeline {
       not_full_.notify_one();
       try {
         consume_(frame);
+        // The frame's memory, kept for the producer's next frame (TakeSpare).
+        lock.lock();
+        if (spares_.size() < capacity_ + threads_.size()) spares_.push_back(std::move(frame.image));
+        lock.unlock();
       } catch (...) {
         lock.lock();
         if (!error_) error_ = std::current_exception();
@@ -115,6 +129,7 @@ class Pipeline {
   std::condition_variable not_empty_;
   std::condition_variable not_full_;
   std::deque<QueuedFrame> queue_;
+  std::vector<Image> spares_;
   std::size_t capacity_;
   bool closed_ = false;
   bool cancelled_ = false;

@@ -3,6 +3,7 @@
 // panel with its cursor) or one key added (a ghost, 2x2 tiles, a follow camera). The force
 // arrows' golden image is tests/tools/forces_test.cpp's. Each test also checks that its layer
 // is in the picture (its colour counted), so a baseline of a blank view cannot pass.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -18,6 +19,7 @@
 #include "tests/image_support.hpp"
 #include "tests/test_support.hpp"
 #include "tests/tools/cli_runner.hpp"
+#include "tools/crashreel/movie.hpp"
 
 namespace crashreel {
 namespace {
@@ -189,6 +191,37 @@ TEST(AnalysisGolden, ThePanelMarksTheRunsHeadStrike) {
     char label[64];
     std::snprintf(label, sizeof label, "head strike %.0f ms", events[0].time * 1000);
     EXPECT_EQ(plot.markers[0].label, label);
+  }
+}
+
+// A movie's frames are shared among drawers (each its own GL context), handed to the sink in
+// order and drawn over frames the sink is done with: whatever the number of drawers, every frame
+// is the one a renderer draws afresh at its time (the bulkhead run's scene: belt, trace, forces,
+// the panel with its cursor; a PNG sequence, so nothing is lost to the encoder).
+TEST(MovieDrawers, EveryFrameIsTheOneDrawnAfreshWhateverTheDrawers) {
+  pipeline::LoadedScene scene = pipeline::LoadSceneFiles(Bulkhead() / "scene.yaml");
+  scene.spec.output.width = 320;
+  scene.spec.output.height = 180;
+  const pipeline::RenderSetup setup = pipeline::PrepareRender(scene);
+  pipeline::Timeline timeline = scene.timeline();
+  timeline.start = 0.1;  // the head strike's approach: the panel's curves and the belt change
+  timeline.end = timeline.TimeOf(9);
+  ASSERT_EQ(timeline.FrameCount(), 10);
+  pipeline::FrameRenderer fresh(setup);
+  std::vector<Image> expected(10);
+  for (std::int64_t k = 0; k < 10; ++k) fresh.Draw(timeline.TimeOf(k), k, &expected[k]);
+  EXPECT_NE(expected[0].rgba, expected[9].rgba);
+  for (int drawers : {1, 2, 3}) {
+    const fs::path dir = test::ScratchDir("movie_drawers_" + std::to_string(drawers));
+    std::ostringstream out;
+    cli::RenderMovie(scene, setup, timeline, (dir / "%02d.png").string(), "movie", out, false,
+                     drawers);
+    EXPECT_THAT(out.str(), ::testing::HasSubstr("10 frames"));
+    for (int k = 0; k < 10; ++k) {
+      char name[16];
+      std::snprintf(name, sizeof name, "%02d.png", k);
+      EXPECT_EQ(ReadPng(dir / name).rgba, expected[k].rgba) << drawers << " drawers, frame " << k;
+    }
   }
 }
 

@@ -9,13 +9,17 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <ostream>
 #include <set>
+#include <thread>
 
 #include "io/iso_mme.hpp"
 #include "io/lsdyna_deck.hpp"
@@ -392,6 +396,42 @@ int Still(const Arguments& a, std::ostream& out, std::ostream& err) {
 
 }  // namespace
 
+namespace {
+
+// Loads the movie module on a thread of its own while the command goes on (joined when this
+// goes out of scope, whatever happens meanwhile).
+class MovieModuleAhead {
+ public:
+  explicit MovieModuleAhead(bool wanted) {
+    if (wanted) thread_ = std::thread(PreloadVideoModule);
+  }
+  MovieModuleAhead(const MovieModuleAhead&) = delete;
+  MovieModuleAhead& operator=(const MovieModuleAhead&) = delete;
+  ~MovieModuleAhead() {
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  std::thread thread_;
+};
+
+bool IsMovieName(const std::string& name) {
+  std::string ext = std::filesystem::path(name).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".mp4" || ext == ".mov" || ext == ".mkv";
+}
+
+// Drawers for a movie: one per core, at most two. llvmpipe rasterises the scenes of every GL
+// context of a process with one set of threads (its screen's), so a second context gains by
+// overlapping one frame's GL submission, vertex work and binning (the caller's share, about a
+// third of a frame's drawing) with the other's rasterisation; a third adds nothing (Job A, 3
+// alternating rounds: 5.35-5.55 s with one, 5.13-5.31 s with two, 5.22-5.28 s with three).
+int MovieDrawers() {
+  return std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, 2);
+}
+
+}  // namespace
+
 // The drawing below the encoder: this thread, and llvmpipe's rasteriser threads that the GL
 // context made after this inherits the setting from, run 5 nice levels below the encoder's
 // thread (made by the sink, before). On two cores the encoder (x264, one thread) and the two
@@ -412,7 +452,7 @@ static void YieldToTheEncoder() {
 // `shown` is the name printed for `output` (the demo renders into a staging folder).
 void RenderMovie(const LoadedScene& scene, const RenderSetup& setup, const Timeline& timeline,
                  const std::string& output, const std::string& shown, std::ostream& out,
-                 bool progress) {
+                 bool progress, int drawers) {
   VideoSettings settings;
   settings.width = scene.spec.output.width;
   settings.height = scene.spec.output.height;
@@ -421,23 +461,53 @@ void RenderMovie(const LoadedScene& scene, const RenderSetup& setup, const Timel
   settings.preset = scene.spec.output.preset;
   auto sink = OpenFrameSink(output, settings);
   YieldToTheEncoder();
-  FrameRenderer renderer(setup);
   const std::int64_t n = timeline.FrameCount();
+  drawers = static_cast<int>(std::clamp<std::int64_t>(drawers, 1, std::max<std::int64_t>(1, n)));
   const auto started = std::chrono::steady_clock::now();
-  for (std::int64_t k = 0; k < n; ++k) {
-    // Leaving by exception removes the partial movie (the sink's temporary file).
-    if (g_interrupted) {
-      if (progress) std::fprintf(stderr, "\n");
-      throw Interrupted(shown);
+  // Drawer i draws frames i, i + drawers, ... (each drawer its own GL context and overlays) and
+  // hands them to the sink in order: the drawer whose frame is next writes it, the others wait.
+  // Each frame is drawn over one the sink is done with (no zeroed 3.7 MB buffer a 720p frame).
+  std::mutex mutex;
+  std::condition_variable turn;
+  std::int64_t next = 0;
+  bool stop = false;
+  std::exception_ptr error;
+  auto draw = [&](int first) {
+    try {
+      FrameRenderer renderer(setup);
+      for (std::int64_t k = first; k < n; k += drawers) {
+        if (g_interrupted) break;
+        Image image = sink->TakeSpare();  // the sink takes care of its own locking
+        renderer.Draw(timeline.TimeOf(k), k, &image);
+        std::unique_lock<std::mutex> lock(mutex);
+        turn.wait(lock, [&] { return next == k || stop; });
+        if (stop) return;
+        // Leaving by exception removes the partial movie (the sink's temporary file).
+        sink->Write(std::move(image));
+        next = k + 1;
+        if (progress && (k % 10 == 0 || k + 1 == n))
+          std::fprintf(stderr, "\rcrashreel: frame %lld/%lld", static_cast<long long>(k + 1),
+                       static_cast<long long>(n));
+        turn.notify_all();
+      }
+      if (!g_interrupted) return;
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (!error) error = std::current_exception();
     }
-    Image image;
-    renderer.Draw(timeline.TimeOf(k), k, &image);
-    sink->Write(std::move(image));
-    if (progress && (k % 10 == 0 || k + 1 == n))
-      std::fprintf(stderr, "\rcrashreel: frame %lld/%lld", static_cast<long long>(k + 1),
-                   static_cast<long long>(n));
+    const std::lock_guard<std::mutex> lock(mutex);
+    stop = true;
+    turn.notify_all();
+  };
+  std::vector<std::thread> others;
+  for (int i = 1; i < drawers; ++i) others.emplace_back(draw, i);
+  draw(0);
+  for (std::thread& t : others) t.join();
+  if (error) std::rethrow_exception(error);
+  if (g_interrupted) {
+    if (progress) std::fprintf(stderr, "\n");
+    throw Interrupted(shown);
   }
-  if (g_interrupted) throw Interrupted(shown);
   sink->Finish();
   if (progress) std::fprintf(stderr, "\n");
   const double seconds =
@@ -452,6 +522,9 @@ void RenderMovie(const LoadedScene& scene, const RenderSetup& setup, const Timel
 namespace {
 
 int Render(const Arguments& a, std::ostream& out, std::ostream& err) {
+  // The movie module's 50 ms of dynamic loading beside the scene's loading.
+  const auto* named = a.Value("--output");
+  const MovieModuleAhead ahead(named && IsMovieName(*named));
   PrefaultHeap(kDrawingHeap);
   const LoadedScene scene = LoadWithOverrides(a, "render", err);
   const std::string output = RequiredOutput(a, "render");
@@ -470,7 +543,7 @@ int Render(const Arguments& a, std::ostream& out, std::ostream& err) {
   window("--to", &timeline.end);
   if (timeline.end < timeline.start) throw UsageError("--to is before --from");
   const RenderSetup setup = PrepareRender(scene);
-  RenderMovie(scene, setup, timeline, output, output, out, ShowProgress(a));
+  RenderMovie(scene, setup, timeline, output, output, out, ShowProgress(a), MovieDrawers());
   return 0;
 }
 
@@ -650,12 +723,13 @@ int Demo(const Arguments& a, std::ostream& out, std::ostream& err) {
   PrintWarnings(summary.warnings, err);
   out << (dir / "run").string() << ": poses.csv sled.csv channels.csv summary.json scene.yaml\n";
 
+  const MovieModuleAhead ahead(true);
   PrefaultHeap(kDrawingHeap);
   const LoadedScene scene = LoadSceneFiles(stage / "run" / "scene.yaml");
   PrintWarnings(scene.warnings, err);
   const RenderSetup setup = PrepareRender(scene);
   RenderMovie(scene, setup, scene.timeline(), (stage / "movie.mp4").string(),
-              (dir / "movie.mp4").string(), out, progress);
+              (dir / "movie.mp4").string(), out, progress, MovieDrawers());
   FrameRenderer renderer(setup);
   const double t0 = scene.range.start, t1 = scene.range.end;
   // The pose sample where the head is furthest forward in the sled frame.

@@ -12,8 +12,10 @@ namespace crashreel::cli {
 
 /// Renders `timeline` of the scene to `output` (MP4 or an image sequence); `shown` is the name
 /// printed (a staging folder's file is shown under its final name). Interrupts leave nothing.
+/// `drawers` threads draw (each its own GL context and overlays), frame k by drawer
+/// k mod drawers; the movie is the same whatever their number.
 void RenderMovie(const pipeline::LoadedScene& scene, const pipeline::RenderSetup& setup,
                  const pipeline::Timeline& timeline, const std::string& output,
-                 const std::string& shown, std::ostream& out, bool progress);
+                 const std::string& shown, std::ostream& out, bool progress, int drawers);
 
 }  // namespace crashreel::cli

@@ -141,8 +141,9 @@ void RunVariant(const StudySpec& spec, const StudyVariant& v, const fs::path& di
         const pipeline::LoadedScene scene = pipeline::LoadSceneFiles(scene_spec);
         const pipeline::RenderSetup setup = pipeline::PrepareRender(scene);
         std::ostringstream quiet;
+        // One drawer: the variants run side by side, one process per core.
         RenderMovie(scene, setup, scene.timeline(), (stage / "movie.mp4").string(),
-                    (final_dir / "movie.mp4").string(), quiet, false);
+                    (final_dir / "movie.mp4").string(), quiet, false, 1);
       }
       if (!spec.stills.empty()) {
         // Small stills show the view alone (the plot panel is for movies).
