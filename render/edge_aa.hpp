@@ -24,7 +24,9 @@ namespace crashreel::render {
 class EdgeSmoother {
  public:
   /// A pixel pair is an edge when one of R, G, B differs by at least `threshold` (of 255).
-  explicit EdgeSmoother(int threshold = kDefaultThreshold);
+  /// `widest_vectors` false: the finding of edges keeps to the baseline instruction set (SSE2
+  /// on x86-64) where the processor offers wider ones (AVX2); the result is the same (tests).
+  explicit EdgeSmoother(int threshold = kDefaultThreshold, bool widest_vectors = true);
 
   /// Smooths `image` in place. Pixels whose alpha is below 255 are protected: they are neither
   /// changed nor used (the renderer marks what it already drew with its own coverage, such as
@@ -46,6 +48,7 @@ class EdgeSmoother {
   void Blend(Image* image);
 
   int threshold_;
+  bool widest_vectors_;
   std::size_t changed_ = 0;
   std::vector<std::uint8_t> edges_;  // per pixel: kLeft | kTop | kProtected bits
   // Per pixel 4 x 8 bits: how much to take from the neighbour up, down, left, right.

@@ -187,5 +187,33 @@ TEST(EdgeSmoother, ProtectedPixelsAreLeftAloneAndMadeOpaque) {
   EXPECT_GT(smoother.changed_pixels(), 30u);
 }
 
+// The edges found eight pixels at a time (AVX2, where the processor has it) are those found
+// four at a time: the same picture from a frame of shaded steps, lines' protected pixels and
+// widths that leave the vector loops a remainder.
+TEST(EdgeSmoother, WidestVectorsGiveTheSamePicture) {
+  for (int w : {37, 64, 101}) {
+    Image image(w, 29);
+    std::uint32_t seed = 12345u + static_cast<std::uint32_t>(w);
+    for (int y = 0; y < image.height; ++y)
+      for (int x = 0; x < w; ++x) {
+        seed = seed * 1664525u + 1013904223u;
+        std::uint8_t* p = image.Pixel(x, y);
+        // Two tilted bands of ink over paper, shading noise of a few levels, and a
+        // protected (alpha < 255) pixel now and then.
+        const bool ink = (x + 2 * y) % 23 < 9 || (3 * x - y + 200) % 31 < 5;
+        for (int c = 0; c < 3; ++c)
+          p[c] = static_cast<std::uint8_t>((ink ? kInk - 20 * c : kPaper + 10 * c) + (seed >> 29));
+        p[3] = (seed >> 24) % 41 == 0 ? 128 : 255;
+      }
+    Image wide = image, narrow = image;
+    EdgeSmoother widest, baseline(EdgeSmoother::kDefaultThreshold, false);
+    widest.Apply(&wide);
+    baseline.Apply(&narrow);
+    EXPECT_GT(widest.changed_pixels(), 20u) << w;
+    EXPECT_EQ(widest.changed_pixels(), baseline.changed_pixels()) << w;
+    EXPECT_EQ(wide.rgba, narrow.rgba) << w;
+  }
+}
+
 }  // namespace
 }  // namespace crashreel::render
