@@ -323,7 +323,7 @@ LoadedScene LoadWithOverrides(const Arguments& a, const std::string& command, st
 constexpr std::size_t kDrawingHeap = 64u << 20;
 
 int Still(const Arguments& a, std::ostream& out, std::ostream& err) {
-  PrefaultHeap(kDrawingHeap);
+  const HeapPrefault prefault(kDrawingHeap);
   LoadedScene scene = LoadWithOverrides(a, "still", err);
   const std::string output = RequiredOutput(a, "still");
   const Timeline timeline = scene.timeline();
@@ -525,7 +525,7 @@ int Render(const Arguments& a, std::ostream& out, std::ostream& err) {
   // The movie module's 50 ms of dynamic loading beside the scene's loading.
   const auto* named = a.Value("--output");
   const MovieModuleAhead ahead(named && IsMovieName(*named));
-  PrefaultHeap(kDrawingHeap);
+  const HeapPrefault prefault(kDrawingHeap);
   const LoadedScene scene = LoadWithOverrides(a, "render", err);
   const std::string output = RequiredOutput(a, "render");
   Timeline timeline = scene.timeline();
@@ -724,7 +724,7 @@ int Demo(const Arguments& a, std::ostream& out, std::ostream& err) {
   out << (dir / "run").string() << ": poses.csv sled.csv channels.csv summary.json scene.yaml\n";
 
   const MovieModuleAhead ahead(true);
-  PrefaultHeap(kDrawingHeap);
+  const HeapPrefault prefault(kDrawingHeap);
   const LoadedScene scene = LoadSceneFiles(stage / "run" / "scene.yaml");
   PrintWarnings(scene.warnings, err);
   const RenderSetup setup = PrepareRender(scene);

@@ -12,6 +12,8 @@
 #include <cstdlib>
 #include <fstream>
 #include <string>
+#include <thread>
+#include <utility>
 #include <vector>
 
 namespace crashreel {
@@ -35,29 +37,58 @@ inline void ConfigureHeap() {
 /// (measured with `perf stat -e page-faults`; docs/rendering-notes.md). Does nothing where the
 /// kernel offers no huge pages on request (THP "never"): touching small pages ahead would only
 /// move the cost.
-inline void PrefaultHeap(std::size_t bytes) {
-  std::string mode;
-  std::getline(std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled"), mode);
-  if (mode.find("[always]") == std::string::npos && mode.find("[madvise]") == std::string::npos)
-    return;
-  // Blocks below the mmap threshold come from the heap; freed together they merge into its top.
-  constexpr std::size_t kBlock = 30u << 20;
-  constexpr std::uintptr_t kHuge = 2u << 20;
-  std::vector<void*> blocks;
-  for (std::size_t done = 0; done < bytes; done += kBlock) {
-    void* block = std::malloc(kBlock);
-    if (!block) break;
-    blocks.push_back(block);
-    const auto start = reinterpret_cast<std::uintptr_t>(block);
-    const std::uintptr_t first = (start + kHuge - 1) & ~(kHuge - 1);
-    const std::uintptr_t end = (start + kBlock) & ~(kHuge - 1);
-    if (end <= first || madvise(reinterpret_cast<void*>(first), end - first, MADV_HUGEPAGE) != 0)
-      continue;
-    // One write per huge page faults it in whole (the kernel zeroes it).
-    for (std::uintptr_t page = first; page < end; page += kHuge)
-      *reinterpret_cast<volatile char*>(page) = 0;
+///
+/// The faulting (the kernel zeroing 2 MB pages, about 0.1 s for 64 MB here) happens on a thread
+/// of its own while the command loads its scene (MADV_POPULATE_WRITE, Linux 5.14: the pages
+/// are made present without their contents changing, so the command may already be using
+/// them); where the kernel lacks it, this thread touches them first, as before. Joined when
+/// this object goes.
+class HeapPrefault {
+ public:
+  explicit HeapPrefault(std::size_t bytes) {
+    std::string mode;
+    std::getline(std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled"), mode);
+    if (mode.find("[always]") == std::string::npos && mode.find("[madvise]") == std::string::npos)
+      return;
+    // Blocks below the mmap threshold come from the heap; freed together they merge into its
+    // top, which stays mapped (never trimmed).
+    constexpr std::size_t kBlock = 30u << 20;
+    constexpr std::uintptr_t kHuge = 2u << 20;
+    std::vector<void*> blocks;
+    std::vector<std::pair<std::uintptr_t, std::uintptr_t>> huge;  // [first, end), aligned
+    for (std::size_t done = 0; done < bytes; done += kBlock) {
+      void* block = std::malloc(kBlock);
+      if (!block) break;
+      blocks.push_back(block);
+      const auto start = reinterpret_cast<std::uintptr_t>(block);
+      const std::uintptr_t first = (start + kHuge - 1) & ~(kHuge - 1);
+      const std::uintptr_t end = (start + kBlock) & ~(kHuge - 1);
+      if (end > first && madvise(reinterpret_cast<void*>(first), end - first, MADV_HUGEPAGE) == 0)
+        huge.emplace_back(first, end);
+    }
+    // The first huge page here, before the blocks are freed: where the kernel cannot populate
+    // (before 5.14), every page is touched here instead, as it may still be written.
+    const bool populate = !huge.empty() && madvise(reinterpret_cast<void*>(huge[0].first), kHuge,
+                                                   MADV_POPULATE_WRITE) == 0;
+    if (!populate)
+      for (const auto& [first, end] : huge)
+        for (std::uintptr_t page = first; page < end; page += kHuge)
+          *reinterpret_cast<volatile char*>(page) = 0;  // one write faults the huge page in
+    for (auto block = blocks.rbegin(); block != blocks.rend(); ++block) std::free(*block);
+    if (populate)
+      thread_ = std::thread([huge] {
+        for (const auto& [first, end] : huge)
+          madvise(reinterpret_cast<void*>(first), end - first, MADV_POPULATE_WRITE);
+      });
   }
-  for (auto block = blocks.rbegin(); block != blocks.rend(); ++block) std::free(*block);
-}
+  ~HeapPrefault() {
+    if (thread_.joinable()) thread_.join();
+  }
+  HeapPrefault(const HeapPrefault&) = delete;
+  HeapPrefault& operator=(const HeapPrefault&) = delete;
+
+ private:
+  std::thread thread_;
+};
 
 }  // namespace crashreel
