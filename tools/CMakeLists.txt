@@ -7,8 +7,13 @@ target_compile_definitions(crashreel_cli PRIVATE
 target_link_libraries(crashreel_cli PUBLIC crashreel_pipeline crashreel_io crashreel_render crashreel_injury crashreel_dynamics
                       PRIVATE crashreel_warnings Threads::Threads)
 
-add_executable(crashreel crashreel/main.cpp)
-target_link_libraries(crashreel PRIVATE crashreel_cli crashreel_warnings)
+# The program, started by `crashreel` (crashreel/launcher/main.cpp), which sets glibc's malloc
+# tunables for it first.
+add_executable(crashreel-main crashreel/main.cpp)
+target_link_libraries(crashreel-main PRIVATE crashreel_cli crashreel_warnings)
+add_executable(crashreel crashreel/launcher/main.cpp)
+target_link_libraries(crashreel PRIVATE crashreel_warnings)
+add_dependencies(crashreel crashreel-main)
 
 add_executable(crashreel-bench bench/bench.cpp)
 target_link_libraries(crashreel-bench PRIVATE crashreel_cli crashreel_assetgen crashreel_warnings)

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <optional>
 #include <string>
 #include <thread>
@@ -144,6 +145,46 @@ TEST(Interrupt, DemoLeavesNoDemoFolder) {
   const Outcome o =
       RunAndSignal({"demo", "-o", (dir / "demo").string()}, SIGINT, [&] { return HasHidden(dir); });
   ExpectStoppedBy(o, SIGINT);
+  EXPECT_THAT(Entries(dir), ::testing::IsEmpty());
+}
+
+// `crashreel` is a launcher (tools/crashreel/launcher/main.cpp): the command goes on in the same
+// process as crashreel-main, with glibc's hugetlb tunable added to the caller's tunables, and
+// signals and the exit status are the program's.
+TEST(Launcher, TheProgramRunsInItsProcessWithTheMallocTunable) {
+  const fs::path dir = test::ScratchDir("launcher");
+  const std::string program = std::string(CRASHREEL_BINARY_DIR) + "/crashreel";
+  const std::string movie = (dir / "movie.mp4").string(), scene = Scene();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::setenv("GLIBC_TUNABLES", "glibc.malloc.check=0", 1);
+    ::execl(program.c_str(), program.c_str(), "render", scene.c_str(), "-o", movie.c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  std::string exe, environ;
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  int status = 0;
+  while (std::chrono::steady_clock::now() < give_up) {
+    ASSERT_NE(::waitpid(pid, &status, WNOHANG), pid) << "ended before it was looked at";
+    if (Catches(pid, SIGINT)) {  // the program's handler: the launcher has become it
+      std::error_code ec;
+      exe = fs::read_symlink("/proc/" + std::to_string(pid) + "/exe", ec).filename().string();
+      std::ifstream in("/proc/" + std::to_string(pid) + "/environ", std::ios::binary);
+      environ.assign(std::istreambuf_iterator<char>(in), {});
+      ::kill(pid, SIGINT);
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ::waitpid(pid, &status, 0);
+  EXPECT_EQ(exe, "crashreel-main");
+  // The caller's tunable kept, the launcher's after it (glibc's loader splits the string in
+  // place as it parses it, where /proc shows it: a NUL instead of the ':').
+  EXPECT_THAT(environ, ::testing::HasSubstr("GLIBC_TUNABLES=glibc.malloc.check=0"));
+  EXPECT_THAT(environ, ::testing::HasSubstr("glibc.malloc.hugetlb=1"));
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGINT);
   EXPECT_THAT(Entries(dir), ::testing::IsEmpty());
 }
 
