@@ -36,12 +36,15 @@ constexpr std::string_view kCoveredByScan[] = {
     "DXF: INSERT within a BLOCK not currently supported; skipping",
 };
 
-// Collects assimp's warnings and errors. assimp has one global logger, so a load installs it
-// (DefaultLogger::set takes ownership) under a mutex and removes it before the next load.
+// Collects assimp's warnings and errors. assimp has one global logger: it is installed once
+// (DefaultLogger::set takes ownership; never removed) and hands each message to the vector of
+// the load running on the thread that logged it, so that loads may run side by side (each with
+// its own Importer, which assimp supports).
+thread_local std::vector<std::string>* t_assimp_messages = nullptr;
+
 class LogBridge final : public Assimp::Logger {
  public:
-  explicit LogBridge(std::vector<std::string>* messages)
-      : Logger(Logger::NORMAL), messages_(messages) {}
+  LogBridge() : Logger(Logger::NORMAL) {}
   bool attachStream(Assimp::LogStream*, unsigned int) override { return false; }
   bool detachStream(Assimp::LogStream*, unsigned int) override { return false; }
 
@@ -49,26 +52,25 @@ class LogBridge final : public Assimp::Logger {
   void OnDebug(const char*) override {}
   void OnVerboseDebug(const char*) override {}
   void OnInfo(const char*) override {}
-  void OnWarn(const char* message) override { messages_->emplace_back(message); }
-  void OnError(const char* message) override { messages_->emplace_back(message); }
-
-  std::vector<std::string>* messages_;
+  void OnWarn(const char* message) override { Keep(message); }
+  void OnError(const char* message) override { Keep(message); }
+  static void Keep(const char* message) {
+    if (t_assimp_messages) t_assimp_messages->emplace_back(message);
+  }
 };
 
+// This thread's assimp messages go to `messages` while it lives.
 class ScopedLogBridge {
  public:
   explicit ScopedLogBridge(std::vector<std::string>* messages) {
-    Assimp::DefaultLogger::set(new LogBridge(messages));
+    static std::once_flag installed;
+    std::call_once(installed, [] { Assimp::DefaultLogger::set(new LogBridge()); });
+    t_assimp_messages = messages;
   }
-  ~ScopedLogBridge() { Assimp::DefaultLogger::kill(); }
+  ~ScopedLogBridge() { t_assimp_messages = nullptr; }
   ScopedLogBridge(const ScopedLogBridge&) = delete;
   ScopedLogBridge& operator=(const ScopedLogBridge&) = delete;
 };
-
-std::mutex& AssimpMutex() {
-  static std::mutex mutex;
-  return mutex;
-}
 
 std::string ReadAll(const std::filesystem::path& path, const std::string& name) {
   std::error_code ec;
@@ -332,7 +334,6 @@ LoadedGeometry LoadGeometry(const std::filesystem::path& path, double metres_per
   MeshBuilder builder(name, metres_per_unit);
   bool dxf = false;
   {
-    const std::lock_guard<std::mutex> lock(AssimpMutex());
     const ScopedLogBridge bridge(&messages);
     Assimp::Importer importer;
     // Keep Collada's geometry as authored too (assimp would rotate it to y-up).

@@ -1,11 +1,17 @@
 #include "pipeline/scene_setup.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <exception>
 #include <map>
+#include <mutex>
+#include <optional>
 #include <set>
+#include <thread>
 #include <tuple>
 
 #include "io/geometry.hpp"
@@ -18,6 +24,76 @@
 
 namespace crashreel::pipeline {
 namespace {
+
+// The scene's geometry files, read by threads of their own (two where there are two cores)
+// while the poses load; taken in the order the scene asks for them, so that its warnings and
+// its first error are those of reading them one by one. A 1080p still of the demo scene spends
+// about half its time reading its 14 OBJ files.
+class GeometryPrefetch {
+ public:
+  struct File {
+    std::filesystem::path path;
+    double metres_per_unit = 1;
+  };
+  explicit GeometryPrefetch(std::vector<File> files) : files_(std::move(files)) {
+    slots_.resize(files_.size());
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    const std::size_t workers = std::min<std::size_t>(std::min(cores, 2u), files_.size());
+    for (std::size_t i = 0; i < workers; ++i) threads_.emplace_back([this] { Work(); });
+  }
+  GeometryPrefetch(const GeometryPrefetch&) = delete;
+  GeometryPrefetch& operator=(const GeometryPrefetch&) = delete;
+  ~GeometryPrefetch() {
+    stop_ = true;  // files not started are left (an error came first)
+    for (std::thread& t : threads_) t.join();
+  }
+
+  /// The file's geometry, as LoadGeometry(path, metres_per_unit) gives it (rethrowing its error).
+  LoadedGeometry Take(const std::filesystem::path& path, double metres_per_unit) {
+    for (std::size_t i = 0; i < files_.size(); ++i) {
+      if (files_[i].path != path || files_[i].metres_per_unit != metres_per_unit) continue;
+      std::unique_lock<std::mutex> lock(mutex_);
+      ready_.wait(lock, [&] { return slots_[i].done; });
+      Slot& slot = slots_[i];
+      if (slot.taken) break;  // asked for twice (with another scale): read it again
+      slot.taken = true;
+      if (slot.error) std::rethrow_exception(slot.error);
+      return std::move(*slot.geometry);
+    }
+    return LoadGeometry(path, metres_per_unit);
+  }
+
+ private:
+  struct Slot {
+    bool done = false, taken = false;
+    std::optional<LoadedGeometry> geometry;
+    std::exception_ptr error;
+  };
+  void Work() {
+    for (std::size_t i = next_++; i < files_.size() && !stop_; i = next_++) {
+      Slot result;
+      try {
+        result.geometry = LoadGeometry(files_[i].path, files_[i].metres_per_unit);
+      } catch (...) {
+        result.error = std::current_exception();
+      }
+      result.done = true;
+      {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        slots_[i] = std::move(result);
+      }
+      ready_.notify_all();
+    }
+    // Files this worker leaves unread when stopped are never waited for (see ~GeometryPrefetch).
+  }
+  std::vector<File> files_;
+  std::vector<Slot> slots_;
+  std::atomic<std::size_t> next_{0};
+  std::atomic<bool> stop_{false};
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  std::vector<std::thread> threads_;
+};
 
 std::string Seconds(double t) {
   char buffer[32];
@@ -262,6 +338,16 @@ LoadedScene LoadSceneFiles(SceneSpec spec_in) {
     poses.format = "osim";
   }
   const bool deck = spec.model && IsKeywordDeckPath(spec.model->file);
+  // Each distinct file once, in the order the scene asks for them.
+  std::vector<GeometryPrefetch::File> files;
+  auto want = [&](const std::filesystem::path& path, double metres_per_unit) {
+    for (const auto& f : files)
+      if (f.path == path && f.metres_per_unit == metres_per_unit) return;
+    files.push_back({path, metres_per_unit});
+  };
+  for (const SegmentSpec& seg : spec.occupant.segments) want(seg.geometry, seg.metres_per_unit);
+  for (const ObjectSpec& object : spec.objects) want(object.geometry, object.metres_per_unit);
+  GeometryPrefetch prefetch(std::move(files));
   scene.run = ReadRunSource(poses, spec.file,
                             spec.model && !deck ? std::optional(spec.model->file) : std::nullopt);
   for (const std::string& w : spec.warnings) scene.warnings.push_back(w);
@@ -426,7 +512,7 @@ LoadedScene LoadSceneFiles(SceneSpec spec_in) {
       if (polygons[it->second]) zero_area_bodies[it->second].push_back(label);
       return it->second;
     }
-    LoadedGeometry g = LoadGeometry(file, unit);
+    LoadedGeometry g = prefetch.Take(file, unit);
     if (scale != Eigen::Vector3d::Ones()) ScaleMesh(scale, &g.mesh);
     for (auto& w : g.warnings) scene.warnings.push_back(std::move(w));
     polygons.push_back(g.zero_area ? g.polygons : 0);

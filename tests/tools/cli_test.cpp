@@ -194,6 +194,41 @@ TEST_F(CliScene, EveryCommandPrintsTheLoadingWarnings) {
   EXPECT_THAT(render.out, Not(HasSubstr("warning")));
 }
 
+// The scene's geometry files are read side by side (pipeline/scene_setup.cpp) but reported as
+// if read one by one: the warnings of several files in the scene's order, every time, and the
+// error of the first bad file the scene names, not of whichever failed first.
+TEST_F(CliScene, GeometryReadSideBySideReportsInTheScenesOrder) {
+  const std::string mixed = test::SourcePath("tests/data/geometry/mixed.dxf").string();
+  const std::string house = test::SourcePath("tests/data/geometry/house.obj").string();
+  const std::string base =
+      "poses: poses.csv\nsled: sled.csv\noccupant: occupant.yaml\nunits: m\n"
+      "output: { size: [160, 96], fps: 10, slowdown: 1 }\nobjects:\n";
+  test::WriteFile(dir_, "copy.dxf", test::Slurp(mixed));
+  test::WriteFile(dir_, "scene.yaml",
+                  base + "  - { name: a, geometry: " + mixed + " }\n  - { name: b, geometry: " +
+                      house + " }\n  - { name: c, geometry: " + Out("copy.dxf") + " }\n");
+  const Result first = Cli({"info", Scene()});
+  ASSERT_EQ(first.code, 0) << first.err;
+  const std::vector<std::string> warnings = WarningLines(first.err);
+  ASSERT_GE(warnings.size(), 2u);
+  EXPECT_THAT(warnings.front(), HasSubstr("mixed.dxf"));
+  EXPECT_THAT(warnings.back(), HasSubstr("copy.dxf"));
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(WarningLines(Cli({"info", Scene()}).err), warnings);
+
+  test::WriteFile(dir_, "first.obj", "");
+  test::WriteFile(dir_, "second.obj", "");
+  test::WriteFile(dir_, "scene.yaml",
+                  base + "  - { name: a, geometry: " + house +
+                      " }\n  - { name: b, geometry: " + Out("first.obj") +
+                      " }\n  - { name: c, geometry: " + Out("second.obj") + " }\n");
+  for (int k = 0; k < 5; ++k) {
+    const Result bad = Cli({"info", Scene()});
+    EXPECT_EQ(bad.code, 1);
+    EXPECT_THAT(bad.err, HasSubstr("first.obj: empty file"));
+    EXPECT_THAT(bad.err, Not(HasSubstr("second.obj")));
+  }
+}
+
 // Faces that all have zero area draw nothing shaded: a warning names the segment and the file.
 TEST_F(CliScene, ZeroAreaGeometryIsWarned) {
   const fs::path flat =
