@@ -219,6 +219,12 @@ fs::path Program() {
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   if (ec) throw Error("cannot find this program's file (/proc/self/exe): " + ec.message());
+  // Started by the launcher (tools/crashreel/launcher): the tasks go through it too, for its
+  // malloc tunable.
+  if (self.filename() == "crashreel-main") {
+    const fs::path launcher = self.parent_path() / "crashreel";
+    if (fs::exists(launcher, ec)) return launcher;
+  }
   return self;
 }
 
