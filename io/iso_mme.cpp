@@ -721,11 +721,13 @@ IsoMmeTest ReadIsoMmeTest(const fs::path& path) {
       const auto v = Number(n->value);
       if (!v || *v < 0 || *v != std::floor(*v))
         throw Error(e.file, n->line, "'Number of samples' is not a count: '" + n->value + "'");
-      if (static_cast<std::size_t>(*v) != p.raw.size())
+      // Compared as doubles: a count beyond size_t (2E+40) must not be cast (UB).
+      const double have = static_cast<double>(p.raw.size());
+      if (*v != have)
         throw Error(e.file, p.raw.empty() ? n->line : p.last_line,
                     "'Number of samples' says " + n->value + " but the file has " +
                         std::to_string(p.raw.size()) + " values" +
-                        (static_cast<std::size_t>(*v) > p.raw.size() ? " (truncated?)" : ""));
+                        (*v > have ? " (truncated?)" : ""));
     }
     if (p.raw.size() < 2)
       throw Error(

@@ -376,6 +376,14 @@ const std::vector<BadInput>& BadInputs() {
       {"truncated_channel", [](const Written& w) { DropLastLines(w.folder / Ch(2), 5); },
        "sled_test_1.002:1019:",
        "'Number of samples' says 1001 but the file has 996 values (truncated?)"},
+      // Found by the iso_mme_channel fuzzer: a count beyond size_t was cast to it (UB).
+      {"sample_count_beyond_any_size",
+       [](const Written& w) {
+         Replace(w.folder / Ch(2), Header("Number of samples", "1001"),
+                 Header("Number of samples", "2E+40"));
+       },
+       "sled_test_1.002:1024:",
+       "'Number of samples' says 2E+40 but the file has 1001 values (truncated?)"},
       {"count_disagrees_with_names",
        [](const Written& w) {
          Replace(w.folder / "Channel/sled_test_1.chn", Header("Number of channels", "8"),
