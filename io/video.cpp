@@ -248,6 +248,12 @@ const internal::VideoModuleApi& VideoModule(const fs::path& what) {
 
 }  // namespace
 
+bool IsMovieFile(const fs::path& output) {
+  const std::string extension = Lower(output.extension().string());
+  return std::any_of(kContainers.begin(), kContainers.end(),
+                     [&](const Container& c) { return extension == c.extension; });
+}
+
 void PreloadVideoModule() {
   try {
     VideoModule("");

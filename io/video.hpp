@@ -61,6 +61,9 @@ class FrameSink {
 std::unique_ptr<FrameSink> OpenFrameSink(const std::filesystem::path& output,
                                          const VideoSettings& settings);
 
+/// Whether OpenFrameSink writes `output` as a movie (H.264 in one of its containers).
+bool IsMovieFile(const std::filesystem::path& output);
+
 /// Loads the movie module (libav, about 50 ms of dynamic loading) ahead of the first
 /// OpenFrameSink, from any thread, so that a command can do it while it loads its scene; a
 /// failure is left for OpenFrameSink to report.

@@ -415,12 +415,6 @@ class MovieModuleAhead {
   std::thread thread_;
 };
 
-bool IsMovieName(const std::string& name) {
-  std::string ext = std::filesystem::path(name).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".mp4" || ext == ".mov" || ext == ".mkv";
-}
-
 // Drawers for a movie: one per core, at most two. llvmpipe rasterises the scenes of every GL
 // context of a process with one set of threads (its screen's), so a second context gains by
 // overlapping one frame's GL submission, vertex work and binning (the caller's share, about a
@@ -524,7 +518,7 @@ namespace {
 int Render(const Arguments& a, std::ostream& out, std::ostream& err) {
   // The movie module's 50 ms of dynamic loading beside the scene's loading.
   const auto* named = a.Value("--output");
-  const MovieModuleAhead ahead(named && IsMovieName(*named));
+  const MovieModuleAhead ahead(named && IsMovieFile(*named));
   const HeapPrefault prefault(kDrawingHeap);
   const LoadedScene scene = LoadWithOverrides(a, "render", err);
   const std::string output = RequiredOutput(a, "render");
