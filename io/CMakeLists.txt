@@ -13,7 +13,8 @@ target_link_libraries(crashreel_io
 # that a still, a simulation or `info` does not load libav's ~120 codec libraries at start-up.
 # It carries its own copy of the error type's code (crashreel::Error is caught by name across
 # the boundary, as the C++ ABI does for types without a key function).
-add_library(crashreel_video MODULE video_libav.cpp ${PROJECT_SOURCE_DIR}/sim/kinematics/error.cpp)
+add_library(crashreel_video MODULE video_libav.cpp internal/yuv420.cpp
+            ${PROJECT_SOURCE_DIR}/sim/kinematics/error.cpp)
 set_target_properties(crashreel_video PROPERTIES PREFIX "" OUTPUT_NAME crashreel-video
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_include_directories(crashreel_video PRIVATE ${PROJECT_SOURCE_DIR})

@@ -23,7 +23,7 @@ struct VideoSettings {
 
 /// CPU seconds a sink's own threads spent, for benchmarks (crashreel-bench's breakdown).
 struct FrameSinkTimes {
-  double convert_s = 0;  ///< RGBA to YUV (swscale); 0 for PNG sequences
+  double convert_s = 0;  ///< RGBA to YUV (io/internal/yuv420.hpp); 0 for PNG sequences
   double encode_s = 0;   ///< x264 (the flush at Finish included), or PNG compression and writing
 };
 

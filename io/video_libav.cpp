@@ -18,6 +18,7 @@ extern "C" {
 
 #include "io/internal/frame_pipeline.hpp"
 #include "io/internal/video_module.hpp"
+#include "io/internal/yuv420.hpp"
 #include "io/video.hpp"
 #include "sim/kinematics/error.hpp"
 
@@ -202,9 +203,13 @@ class VideoSink final : public FrameSink {
     if (const auto unused = muxer_options.Leftover(); !unused.empty())
       Fail("the muxer did not accept the option(s) " + unused);
 
-    sws_ = MakeConverter(c.width, c.height, c.pix_fmt, true, c.colorspace, c.color_range,
-                         c.chroma_sample_location);
-    if (!sws_) Fail("cannot create the RGBA to YUV converter");
+    // The same conversion as swscale's with these flags (within one level), in about a third of
+    // its time where the processor has AVX2 (io/internal/yuv420.hpp); swscale otherwise.
+    if (!internal::Yuv420VectorsAvailable()) {
+      sws_ = MakeConverter(c.width, c.height, c.pix_fmt, true, c.colorspace, c.color_range,
+                           c.chroma_sample_location);
+      if (!sws_) Fail("cannot create the RGBA to YUV converter");
+    }
 
     yuv_.reset(av_frame_alloc());
     packet_.reset(av_packet_alloc());
@@ -269,7 +274,12 @@ class VideoSink final : public FrameSink {
     const std::uint8_t* source[] = {frame.image.rgba.data()};
     const int stride[] = {frame.image.width * 4};
     const double t0 = internal::ThreadCpuSeconds();
-    sws_scale(sws_.get(), source, stride, 0, frame.image.height, yuv_->data, yuv_->linesize);
+    if (sws_)
+      sws_scale(sws_.get(), source, stride, 0, frame.image.height, yuv_->data, yuv_->linesize);
+    else
+      internal::RgbaToYuv420Bt709(frame.image.rgba.data(), frame.image.width, frame.image.height,
+                                  {yuv_->data[0], yuv_->linesize[0], yuv_->data[1],
+                                   yuv_->linesize[1], yuv_->data[2], yuv_->linesize[2]});
     const double t1 = internal::ThreadCpuSeconds();
     yuv_->pts = frame.index;
     Send(yuv_.get());
@@ -300,7 +310,7 @@ class VideoSink final : public FrameSink {
   OutputContextPtr format_;
   AVStream* stream_ = nullptr;
   CodecContextPtr codec_;
-  SwsPtr sws_;
+  SwsPtr sws_;  // null where io/internal/yuv420.hpp converts
   FramePtr yuv_;
   PacketPtr packet_;
   std::int64_t frames_ = 0;
