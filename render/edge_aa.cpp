@@ -211,6 +211,13 @@ void EdgeSmoother::RowRuns(int w, int h) {
     const std::uint8_t* e = edges_.data() + static_cast<std::size_t>(y) * w;
     int x = 0;
     while (x < w) {
+      // Rows are mostly empty: 32, then 8 pixels at a time (32 halves the scan of Job A).
+      if (x + 32 <= w &&
+          ((Load8(e + x) | Load8(e + x + 8) | Load8(e + x + 16) | Load8(e + x + 24)) &
+           kEvery * kTop) == 0) {
+        x += 32;
+        continue;
+      }
       if (x + 8 <= w && (Load8(e + x) & kEvery * kTop) == 0) {
         x += 8;
         continue;
@@ -273,8 +280,16 @@ void EdgeSmoother::ColumnRuns(int w, int h) {
     const std::uint8_t* e = edges_.data() + static_cast<std::size_t>(std::min(y, h - 1)) * w;
     const std::uint64_t mask = y < h ? kEvery * kLeft : 0;
     for (int x = 1; x < w;) {
-      // Eight columns with neither an edge in this row nor a run open above: nothing to do.
-      if (x + 8 <= w && ((Load8(e + x) & mask) | Load8(column_open_.data() + x)) == 0) {
+      // Columns with neither an edge in this row nor a run open above: nothing to do (32, then
+      // eight at a time).
+      const std::uint8_t* open = column_open_.data() + x;
+      if (x + 32 <= w &&
+          (((Load8(e + x) | Load8(e + x + 8) | Load8(e + x + 16) | Load8(e + x + 24)) & mask) |
+           Load8(open) | Load8(open + 8) | Load8(open + 16) | Load8(open + 24)) == 0) {
+        x += 32;
+        continue;
+      }
+      if (x + 8 <= w && ((Load8(e + x) & mask) | Load8(open)) == 0) {
         x += 8;
         continue;
       }

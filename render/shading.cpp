@@ -19,7 +19,7 @@ std::uint32_t WeldBits(float f) { return std::bit_cast<std::uint32_t>(f + 0.0f);
 
 // An open-addressing table of distinct keys (linear probing, at most half full): the welding of
 // positions and the sets of edges, a few times faster than the node-based standard containers
-// for a 100,000-triangle mesh (PrepareShading of Job A's meshes: 72 -> see rendering-notes).
+// for a 100,000-triangle mesh (PrepareShading of Job A's 13 meshes: 68.8 -> 20.4 ms).
 template <typename Key, typename Hash>
 class FlatIndex {
  public:
