@@ -38,8 +38,10 @@ constexpr int kDecodeSwsFlags = SWS_BICUBIC | SWS_FULL_CHR_H_INT | SWS_ACCURATE_
 constexpr AVChromaLocation kChromaLocation = AVCHROMA_LOC_LEFT;
 
 // Frames in flight between the caller and the encoder: enough to smooth out jitter between
-// rendering and encoding, small enough that memory stays flat.
-constexpr std::size_t kVideoQueueFrames = 3;
+// rendering and encoding, small enough that memory stays flat. Job A, 6 alternating rounds:
+// 4.667 s median with 8 against 4.710 with 3 (the two drawers wait less on a full queue), for
+// 5 x 3.7 MB more at 720p.
+constexpr std::size_t kVideoQueueFrames = 8;
 std::string AvError(int code) {
   char buffer[AV_ERROR_MAX_STRING_SIZE] = {};
   av_strerror(code, buffer, sizeof buffer);
