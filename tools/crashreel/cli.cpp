@@ -424,6 +424,17 @@ int MovieDrawers() {
   return std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, 2);
 }
 
+// llvmpipe's rasteriser threads for a movie, set before anything starts a thread or a GL context
+// (llvmpipe reads LP_NUM_THREADS when the first context makes its screen): with two drawers
+// on two cores, three instead of its default of one per core, which keeps both cores busy when
+// one drawer waits on the other's rasterisation or x264 has a frame less to do. Job A, 6
+// alternating rounds on 2 cores: 4.595 s median with 2, 4.497 with 3, 4.535 with 4. Untried on
+// other core counts, which keep llvmpipe's default; a user's own LP_NUM_THREADS is kept.
+void RasteriserThreadsForMovies() {
+  if (MovieDrawers() == 2 && std::thread::hardware_concurrency() == 2)
+    setenv("LP_NUM_THREADS", "3", /*overwrite=*/0);
+}
+
 }  // namespace
 
 // The drawing below the encoder: this thread, and llvmpipe's rasteriser threads that the GL
@@ -518,6 +529,7 @@ namespace {
 int Render(const Arguments& a, std::ostream& out, std::ostream& err) {
   // The movie module's 50 ms of dynamic loading beside the scene's loading.
   const auto* named = a.Value("--output");
+  if (named && IsMovieFile(*named)) RasteriserThreadsForMovies();
   const MovieModuleAhead ahead(named && IsMovieFile(*named));
   const HeapPrefault prefault(kDrawingHeap);
   const LoadedScene scene = LoadWithOverrides(a, "render", err);
@@ -697,6 +709,7 @@ class StagedFolder {
 // excursion, at the head strike (if any) and at the end, and print the summary.
 int Demo(const Arguments& a, std::ostream& out, std::ostream& err) {
   if (!a.positional.empty()) throw UsageError("unexpected argument '" + a.positional[0] + "'");
+  RasteriserThreadsForMovies();
   const std::filesystem::path dir = a.Value("--output") ? *a.Value("--output") : "crashreel-demo";
   const auto config_file = AssetDir() / "runs" / "far25-562-test2.yaml";
   SimConfigFile config = ReadSimConfig(config_file);
