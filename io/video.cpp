@@ -1,6 +1,5 @@
 #include "io/video.hpp"
 
-#include <dlfcn.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -16,6 +15,7 @@
 #include "io/output_file.hpp"
 #include "io/png.hpp"
 #include "sim/kinematics/error.hpp"
+#include "sim/kinematics/module_loader.hpp"
 
 namespace crashreel {
 namespace {
@@ -197,18 +197,6 @@ constexpr std::array<Container, 3> kContainers = {{
     {".mkv", "matroska", false},
 }};
 
-// The module's file: beside the running program (an installed or copied build), else where this
-// build made it (the test programs run from build/tests/).
-std::vector<fs::path> VideoModuleCandidates() {
-  std::vector<fs::path> candidates;
-  std::error_code ec;
-  const fs::path program = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) candidates.push_back(program.parent_path() / CRASHREEL_VIDEO_MODULE_NAME);
-  const fs::path built = CRASHREEL_VIDEO_MODULE_PATH;
-  if (candidates.empty() || candidates.front() != built) candidates.push_back(built);
-  return candidates;
-}
-
 // Opens the module once per process (never closed: libav keeps global state). Throws
 // crashreel::Error naming `what` (the movie being written or read) when it cannot be loaded.
 const internal::VideoModuleApi& VideoModule(const fs::path& what) {
@@ -216,34 +204,20 @@ const internal::VideoModuleApi& VideoModule(const fs::path& what) {
   static const internal::VideoModuleApi* api = nullptr;
   std::lock_guard lock(mutex);
   if (api) return *api;
-  std::string tried;
-  for (const fs::path& candidate : VideoModuleCandidates()) {
-    std::error_code ec;
-    if (!fs::exists(candidate, ec)) {
-      tried += (tried.empty() ? "" : ", ") + candidate.string();
-      continue;
-    }
-    void* handle = ::dlopen(candidate.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (!handle) {
-      const char* why = ::dlerror();
-      throw Error(what.string(), 0,
-                  "cannot load the movie module " + candidate.string() + ": " +
-                      (why ? why : "unknown error") + " (movies need libav; run tools/bootstrap)");
-    }
-    using Entry = const internal::VideoModuleApi* (*)();
-    const auto entry = reinterpret_cast<Entry>(::dlsym(handle, kCrashreelVideoModuleSymbol));
-    const internal::VideoModuleApi* found = entry ? entry() : nullptr;
-    if (!found || found->version != internal::kVideoModuleVersion || !found->open_h264 ||
-        !found->decode)
-      throw Error(what.string(), 0,
-                  "the movie module " + candidate.string() +
-                      " is not from this build of crashreel (rebuild it)");
-    api = found;
-    return *api;
-  }
-  throw Error(
-      what.string(), 0,
-      "the movie module is missing (looked for " + tried + "); build it with: cmake --build build");
+  const ModuleFile file{"the movie module", CRASHREEL_VIDEO_MODULE_NAME,
+                        CRASHREEL_VIDEO_MODULE_PATH, "movies need libav; run tools/bootstrap"};
+  std::string problem;
+  using Entry = const internal::VideoModuleApi* (*)();
+  const auto entry =
+      reinterpret_cast<Entry>(OpenModuleSymbol(file, kCrashreelVideoModuleSymbol, &problem));
+  if (!entry) throw Error(what.string(), 0, problem);
+  const internal::VideoModuleApi* found = entry();
+  if (!found || found->version != internal::kVideoModuleVersion || !found->open_h264 ||
+      !found->decode)
+    throw Error(what.string(), 0,
+                "the movie module is not from this build of crashreel (rebuild it)");
+  api = found;
+  return *api;
 }
 
 }  // namespace

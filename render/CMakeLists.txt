@@ -1,14 +1,41 @@
-# GL-free scene building (camera, draw lists) and CPU text overlays in render/*.cpp; the OSMesa
-# back end and the FreeType/fontconfig font in render/internal/. Only the back end sees GL.
+# GL-free scene building (camera, draw lists) and CPU text overlays in render/*.cpp; the font in
+# render/internal/. The OSMesa back end (render/internal/osmesa_renderer.cpp) is the GL module
+# below; render/renderer.cpp opens it. Only the back end sees GL.
 file(GLOB crashreel_render_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/internal/*.cpp)
+list(FILTER crashreel_render_sources EXCLUDE REGEX "/osmesa_renderer\\.cpp$")
 add_library(crashreel_render ${crashreel_render_sources})
 pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 pkg_check_modules(FONTCONFIG REQUIRED IMPORTED_TARGET fontconfig)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # plots: lines, text, PNG/SVG/PDF
-# GL_GLEXT_PROTOTYPES: libOSMesa exports the GL entry points itself; link it alone (not libGL).
-target_compile_definitions(crashreel_render PRIVATE GL_GLEXT_PROTOTYPES)
 target_link_libraries(crashreel_render
   PUBLIC crashreel_kinematics
-  PRIVATE crashreel_warnings PkgConfig::OSMESA PkgConfig::FREETYPE PkgConfig::FONTCONFIG PkgConfig::CAIRO
+  PRIVATE crashreel_warnings PkgConfig::FREETYPE PkgConfig::FONTCONFIG PkgConfig::CAIRO
           Threads::Threads)
+
+# The GL module (render/internal/gl_module.hpp): the OSMesa back end in a shared module beside
+# the programs, opened by render/renderer.cpp, so that libOSMesa and LLVM (about 60 ms of loading
+# and relocation) are loaded only by commands that draw, and by those on a thread while their
+# scene loads. It carries its own copies of the GL-free code it calls (shading, edge smoothing,
+# the camera's matrices, arrows) and of the error type's code (caught by name across the boundary, as
+# for the movie module).
+add_library(crashreel_gl MODULE internal/osmesa_renderer.cpp shading.cpp edge_aa.cpp camera.cpp
+            arrow_lines.cpp
+            ${PROJECT_SOURCE_DIR}/sim/kinematics/error.cpp
+            ${PROJECT_SOURCE_DIR}/sim/kinematics/units.cpp)
+set_target_properties(crashreel_gl PROPERTIES PREFIX "" OUTPUT_NAME crashreel-gl
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_include_directories(crashreel_gl PRIVATE ${PROJECT_SOURCE_DIR})
+# GL_GLEXT_PROTOTYPES: libOSMesa exports the GL entry points itself; link it alone (not libGL).
+target_compile_definitions(crashreel_gl PRIVATE GL_GLEXT_PROTOTYPES)
+target_link_libraries(crashreel_gl PRIVATE crashreel_warnings Eigen3::Eigen PkgConfig::OSMESA
+                      Threads::Threads)
+target_compile_definitions(crashreel_render PRIVATE
+  CRASHREEL_GL_MODULE_NAME="crashreel-gl${CMAKE_SHARED_MODULE_SUFFIX}"
+  CRASHREEL_GL_MODULE_PATH="$<TARGET_FILE:crashreel_gl>")
+add_dependencies(crashreel_render crashreel_gl)
+# Every symbol resolved when the module is linked (clang's fuzzing build leaves the sanitizer
+# runtime to the program, so it cannot ask for this).
+if(NOT CRASHREEL_FUZZ)
+  target_link_options(crashreel_gl PRIVATE -Wl,-z,defs)
+endif()

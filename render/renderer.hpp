@@ -31,6 +31,11 @@ struct RendererOptions {
   DrawStages stages = DrawStages::kAll;
 };
 
+/// Loads the GL module (render/internal/gl_module.hpp: libOSMesa and LLVM, about 60 ms) now,
+/// for a command that will draw: call it on a thread of its own while the scene loads. Errors
+/// are left for the first Renderer to report.
+void PreloadGlModule();
+
 class Renderer {
  public:
   /// Throws crashreel::Error if no off-screen GL context can be made.

@@ -13,12 +13,30 @@
 #include <vector>
 
 #include "render/edge_aa.hpp"
+#include "render/internal/gl_module.hpp"
 #include "render/renderer.hpp"
 #include "render/shading.hpp"
 #include "sim/kinematics/error.hpp"
 
 namespace crashreel::render {
 namespace {
+
+// The renderer the module makes for render::Renderer (render/renderer.cpp) through GlModuleApi.
+class GlRenderer {
+ public:
+  explicit GlRenderer(const RendererOptions& options);
+  ~GlRenderer();
+  GlRenderer(const GlRenderer&) = delete;
+  GlRenderer& operator=(const GlRenderer&) = delete;
+  std::size_t AddMesh(const Mesh& mesh);
+  void UpdateMesh(std::size_t index, const Mesh& mesh);
+  void Draw(const DrawList& list, Image* out);
+  std::string Description() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 constexpr const char* kSurfaceVertex = R"(#version 330 core
 layout(location = 0) in vec3 a_position;
@@ -114,9 +132,7 @@ struct GpuMesh {
   Closure closure = Closure::kOpen;
 };
 
-}  // namespace
-
-struct Renderer::Impl {
+struct GlRenderer::Impl {
   RendererOptions options;
   OSMesaContext context = nullptr;
   // Frames are drawn into OSMesa's own framebuffer and copied by glFinish straight into the
@@ -139,13 +155,13 @@ struct Renderer::Impl {
     OSMesaPixelStore(OSMESA_Y_UP, 0);
   }
   void MakeCurrent() { MakeCurrent(idle_buffer.get()); }
-  // Here rather than in ~Renderer, so that a constructor that throws does not leak it.
+  // Here rather than in ~GlRenderer, so that a constructor that throws does not leak it.
   ~Impl() {
     if (context) OSMesaDestroyContext(context);
   }
 };
 
-Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl>()) {
+GlRenderer::GlRenderer(const RendererOptions& options) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.options = options;
   CRASHREEL_ASSERT(options.width > 0 && options.height > 0);
@@ -212,9 +228,9 @@ Renderer::Renderer(const RendererOptions& options) : impl_(std::make_unique<Impl
   glBindVertexArray(0);
 }
 
-Renderer::~Renderer() = default;
+GlRenderer::~GlRenderer() = default;
 
-std::string Renderer::Description() const {
+std::string GlRenderer::Description() const {
   impl_->MakeCurrent();
   auto text = [](GLenum name) {
     const auto* s = reinterpret_cast<const char*>(glGetString(name));
@@ -223,14 +239,14 @@ std::string Renderer::Description() const {
   return text(GL_RENDERER) + ", OpenGL " + text(GL_VERSION);
 }
 
-std::size_t Renderer::AddMesh(const Mesh& mesh) {
+std::size_t GlRenderer::AddMesh(const Mesh& mesh) {
   Impl& m = *impl_;
   m.meshes.emplace_back();
   UpdateMesh(m.meshes.size() - 1, mesh);
   return m.meshes.size() - 1;
 }
 
-void Renderer::UpdateMesh(std::size_t index, const Mesh& mesh) {
+void GlRenderer::UpdateMesh(std::size_t index, const Mesh& mesh) {
   Impl& m = *impl_;
   m.MakeCurrent();
   const ShadingMesh s = PrepareShading(mesh);
@@ -276,7 +292,7 @@ void Renderer::UpdateMesh(std::size_t index, const Mesh& mesh) {
   glBindVertexArray(0);
 }
 
-void Renderer::Draw(const DrawList& list, Image* out) {
+void GlRenderer::Draw(const DrawList& list, Image* out) {
   Impl& m = *impl_;
   const int w = m.options.width, h = m.options.height;
   // A frame of the right size is drawn over as it is (no clearing of the caller's memory).
@@ -483,4 +499,30 @@ void Renderer::Draw(const DrawList& list, Image* out) {
   }
 }
 
+}  // namespace
 }  // namespace crashreel::render
+
+extern "C" __attribute__((visibility("default"))) const crashreel::render::internal::GlModuleApi*
+crashreel_gl_module() {
+  using crashreel::render::GlRenderer;
+  static const crashreel::render::internal::GlModuleApi api = [] {
+    crashreel::render::internal::GlModuleApi a;
+    a.version = crashreel::render::internal::kGlModuleVersion;
+    a.create = [](const crashreel::render::RendererOptions& options) -> void* {
+      return new GlRenderer(options);
+    };
+    a.destroy = [](void* r) { delete static_cast<GlRenderer*>(r); };
+    a.add_mesh = [](void* r, const crashreel::Mesh& mesh) {
+      return static_cast<GlRenderer*>(r)->AddMesh(mesh);
+    };
+    a.update_mesh = [](void* r, std::size_t index, const crashreel::Mesh& mesh) {
+      static_cast<GlRenderer*>(r)->UpdateMesh(index, mesh);
+    };
+    a.draw = [](void* r, const crashreel::render::DrawList& list, crashreel::Image* out) {
+      static_cast<GlRenderer*>(r)->Draw(list, out);
+    };
+    a.description = [](void* r) { return static_cast<GlRenderer*>(r)->Description(); };
+    return a;
+  }();
+  return &api;
+}

@@ -9,6 +9,7 @@ add_library(crashreel_kinematics
   mesh.cpp
   run.cpp
   joint_tree.cpp
+  module_loader.cpp
 )
 target_include_directories(crashreel_kinematics PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(crashreel_kinematics PUBLIC Eigen3::Eigen PRIVATE crashreel_warnings)
+target_link_libraries(crashreel_kinematics PUBLIC Eigen3::Eigen ${CMAKE_DL_LIBS} PRIVATE crashreel_warnings)

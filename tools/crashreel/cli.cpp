@@ -319,10 +319,34 @@ LoadedScene LoadWithOverrides(const Arguments& a, const std::string& command, st
   return scene;
 }
 
+// Loads shared modules on a thread of its own while the command goes on (joined when this goes
+// out of scope, whatever happens meanwhile): the movie module (libav, about 50 ms of dynamic
+// loading) for a command that writes a movie, then the GL module (libOSMesa and LLVM, about
+// 60 ms) for one that draws. One thread: the dynamic loader takes them one at a time anyway.
+class ModulesAhead {
+ public:
+  ModulesAhead(bool movie, bool gl) {
+    if (movie || gl)
+      thread_ = std::thread([movie, gl] {
+        if (movie) PreloadVideoModule();
+        if (gl) render::PreloadGlModule();
+      });
+  }
+  ModulesAhead(const ModulesAhead&) = delete;
+  ModulesAhead& operator=(const ModulesAhead&) = delete;
+  ~ModulesAhead() {
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  std::thread thread_;
+};
+
 // What a still or a movie of the demo scene allocates while it loads and draws (heap.hpp).
 constexpr std::size_t kDrawingHeap = 64u << 20;
 
 int Still(const Arguments& a, std::ostream& out, std::ostream& err) {
+  const ModulesAhead ahead(/*movie=*/false, /*gl=*/true);
   const HeapPrefault prefault(kDrawingHeap);
   LoadedScene scene = LoadWithOverrides(a, "still", err);
   const std::string output = RequiredOutput(a, "still");
@@ -397,23 +421,6 @@ int Still(const Arguments& a, std::ostream& out, std::ostream& err) {
 }  // namespace
 
 namespace {
-
-// Loads the movie module on a thread of its own while the command goes on (joined when this
-// goes out of scope, whatever happens meanwhile).
-class MovieModuleAhead {
- public:
-  explicit MovieModuleAhead(bool wanted) {
-    if (wanted) thread_ = std::thread(PreloadVideoModule);
-  }
-  MovieModuleAhead(const MovieModuleAhead&) = delete;
-  MovieModuleAhead& operator=(const MovieModuleAhead&) = delete;
-  ~MovieModuleAhead() {
-    if (thread_.joinable()) thread_.join();
-  }
-
- private:
-  std::thread thread_;
-};
 
 // Drawers for a movie: one per core, at most two. llvmpipe rasterises the scenes of every GL
 // context of a process with one set of threads (its screen's), so a second context gains by
@@ -527,10 +534,10 @@ void RenderMovie(const LoadedScene& scene, const RenderSetup& setup, const Timel
 namespace {
 
 int Render(const Arguments& a, std::ostream& out, std::ostream& err) {
-  // The movie module's 50 ms of dynamic loading beside the scene's loading.
+  // The modules' dynamic loading beside the scene's loading.
   const auto* named = a.Value("--output");
   if (named && IsMovieFile(*named)) RasteriserThreadsForMovies();
-  const MovieModuleAhead ahead(named && IsMovieFile(*named));
+  const ModulesAhead ahead(named && IsMovieFile(*named), /*gl=*/true);
   const HeapPrefault prefault(kDrawingHeap);
   const LoadedScene scene = LoadWithOverrides(a, "render", err);
   const std::string output = RequiredOutput(a, "render");
@@ -730,7 +737,7 @@ int Demo(const Arguments& a, std::ostream& out, std::ostream& err) {
   PrintWarnings(summary.warnings, err);
   out << (dir / "run").string() << ": poses.csv sled.csv channels.csv summary.json scene.yaml\n";
 
-  const MovieModuleAhead ahead(true);
+  const ModulesAhead ahead(/*movie=*/true, /*gl=*/true);
   const HeapPrefault prefault(kDrawingHeap);
   const LoadedScene scene = LoadSceneFiles(stage / "run" / "scene.yaml");
   PrintWarnings(scene.warnings, err);
