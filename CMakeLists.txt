@@ -57,6 +57,28 @@ if(CRASHREEL_WERROR)
   target_compile_options(crashreel_warnings INTERFACE -Werror)
 endif()
 
+# One of crashreel's shared modules (sim/kinematics/module_loader.hpp): built as
+# build/OUTPUT.so beside the programs from SOURCES, with every symbol resolved at link time, and
+# made known to the library USER that opens it (OUTPUT_MODULE_NAME / _PATH, upper case with
+# underscores: crashreel-gl -> CRASHREEL_GL_MODULE_NAME), which depends on it being built.
+function(crashreel_module target)
+  cmake_parse_arguments(ARG "" "OUTPUT;USER" "SOURCES" ${ARGN})
+  add_library(${target} MODULE ${ARG_SOURCES} ${PROJECT_SOURCE_DIR}/sim/kinematics/error.cpp)
+  set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME ${ARG_OUTPUT}
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
+  string(TOUPPER ${ARG_OUTPUT} macro)
+  string(REPLACE "-" "_" macro ${macro})
+  target_compile_definitions(${ARG_USER} PRIVATE
+    ${macro}_MODULE_NAME="${ARG_OUTPUT}${CMAKE_SHARED_MODULE_SUFFIX}"
+    ${macro}_MODULE_PATH="$<TARGET_FILE:${target}>")
+  add_dependencies(${ARG_USER} ${target})
+  # clang's fuzzing build leaves the sanitizer runtime to the program, so it cannot ask for this.
+  if(NOT CRASHREEL_FUZZ)
+    target_link_options(${target} PRIVATE -Wl,-z,defs)
+  endif()
+endfunction()
+
 add_subdirectory(sim/kinematics)
 add_subdirectory(sim/injury)
 add_subdirectory(sim/dynamics)

@@ -13,19 +13,7 @@ target_link_libraries(crashreel_io
 # that a still, a simulation or `info` does not load libav's ~120 codec libraries at start-up.
 # It carries its own copy of the error type's code (crashreel::Error is caught by name across
 # the boundary, as the C++ ABI does for types without a key function).
-add_library(crashreel_video MODULE video_libav.cpp internal/yuv420.cpp
-            ${PROJECT_SOURCE_DIR}/sim/kinematics/error.cpp)
-set_target_properties(crashreel_video PROPERTIES PREFIX "" OUTPUT_NAME crashreel-video
-                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_include_directories(crashreel_video PRIVATE ${PROJECT_SOURCE_DIR})
+crashreel_module(crashreel_video OUTPUT crashreel-video USER crashreel_io SOURCES video_libav.cpp
+                 internal/yuv420.cpp)
 target_link_libraries(crashreel_video PRIVATE crashreel_warnings Eigen3::Eigen PkgConfig::LIBAV
                       Threads::Threads)
-target_compile_definitions(crashreel_io PRIVATE
-  CRASHREEL_VIDEO_MODULE_NAME="crashreel-video${CMAKE_SHARED_MODULE_SUFFIX}"
-  CRASHREEL_VIDEO_MODULE_PATH="$<TARGET_FILE:crashreel_video>")
-add_dependencies(crashreel_io crashreel_video)
-# Every symbol resolved when the module is linked, not when a movie is first written (clang's
-# fuzzing build leaves the sanitizer runtime to the program, so it cannot ask for this).
-if(NOT CRASHREEL_FUZZ)
-  target_link_options(crashreel_video PRIVATE -Wl,-z,defs)
-endif()

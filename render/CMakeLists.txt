@@ -19,23 +19,10 @@ target_link_libraries(crashreel_render
 # scene loads. It carries its own copies of the GL-free code it calls (shading, edge smoothing,
 # the camera's matrices, arrows) and of the error type's code (caught by name across the boundary, as
 # for the movie module).
-add_library(crashreel_gl MODULE internal/osmesa_renderer.cpp shading.cpp edge_aa.cpp camera.cpp
-            arrow_lines.cpp
-            ${PROJECT_SOURCE_DIR}/sim/kinematics/error.cpp
-            ${PROJECT_SOURCE_DIR}/sim/kinematics/units.cpp)
-set_target_properties(crashreel_gl PROPERTIES PREFIX "" OUTPUT_NAME crashreel-gl
-                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_include_directories(crashreel_gl PRIVATE ${PROJECT_SOURCE_DIR})
+crashreel_module(crashreel_gl OUTPUT crashreel-gl USER crashreel_render
+                 SOURCES internal/osmesa_renderer.cpp shading.cpp edge_aa.cpp camera.cpp
+                         arrow_lines.cpp ${PROJECT_SOURCE_DIR}/sim/kinematics/units.cpp)
 # GL_GLEXT_PROTOTYPES: libOSMesa exports the GL entry points itself; link it alone (not libGL).
 target_compile_definitions(crashreel_gl PRIVATE GL_GLEXT_PROTOTYPES)
 target_link_libraries(crashreel_gl PRIVATE crashreel_warnings Eigen3::Eigen PkgConfig::OSMESA
                       Threads::Threads)
-target_compile_definitions(crashreel_render PRIVATE
-  CRASHREEL_GL_MODULE_NAME="crashreel-gl${CMAKE_SHARED_MODULE_SUFFIX}"
-  CRASHREEL_GL_MODULE_PATH="$<TARGET_FILE:crashreel_gl>")
-add_dependencies(crashreel_render crashreel_gl)
-# Every symbol resolved when the module is linked (clang's fuzzing build leaves the sanitizer
-# runtime to the program, so it cannot ask for this).
-if(NOT CRASHREEL_FUZZ)
-  target_link_options(crashreel_gl PRIVATE -Wl,-z,defs)
-endif()
