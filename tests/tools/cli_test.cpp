@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <sstream>
 
 #include "io/png.hpp"
@@ -159,6 +160,30 @@ TEST_F(CliScene, InfoSummarises) {
   EXPECT_THAT(r.out, HasSubstr("14 triangles"));
   EXPECT_THAT(r.out, HasSubstr("160x96, 10 fps, slowdown 1: 11 frames"));
   EXPECT_THAT(r.out, HasSubstr("warnings  none"));
+}
+
+// Whether this process has mapped a shared object whose file name contains `part`.
+bool Mapped(const std::string& part) {
+  std::ifstream maps("/proc/self/maps");
+  for (std::string line; std::getline(maps, line);)
+    if (line.find(part) != std::string::npos) return true;
+  return false;
+}
+
+// The GL module (libOSMesa, LLVM) is opened by the first drawing only: `info` runs without it,
+// a still opens it. (ctest runs each test in a process of its own.)
+TEST_F(CliScene, OnlyCommandsThatDrawLoadTheGlModule) {
+  if (Mapped("crashreel-gl"))
+    GTEST_SKIP() << "an earlier test in this process drew (ctest runs each alone)";
+  ASSERT_FALSE(Mapped("libOSMesa")) << "the test program links libOSMesa itself";
+  const Result info = Cli({"info", Scene()});
+  ASSERT_EQ(info.code, 0) << info.err;
+  EXPECT_FALSE(Mapped("libOSMesa"));
+  EXPECT_FALSE(Mapped("crashreel-gl"));
+  const Result still = Cli({"still", Scene(), "--time", "0.5", "-o", Out("still.png")});
+  ASSERT_EQ(still.code, 0) << still.err;
+  EXPECT_TRUE(Mapped("crashreel-gl"));
+  EXPECT_TRUE(Mapped("libOSMesa"));
 }
 
 // The warning lines a command printed to stderr.
