@@ -560,7 +560,17 @@ SimConfigFile ParseSimConfig(const std::string& text, const std::string& name) {
                               : std::vector<std::string_view>{"peak_g", "rise_ms", "plateau_ms",
                                                               "fall_ms"};
                       r.ForEach(p, kind, keys, [&](const std::string& k, const YAML::Node& n) {
-                        x[k] = k == "peak_g" ? r.Within(n, k, 0.01, 500) : r.Positive(n, k) / 1000;
+                        if (k == "peak_g") {
+                          x[k] = r.Within(n, k, 0.01, 500);
+                          return;
+                        }
+                        // Times up to 10 s (a crash pulse lasts a few hundred ms, a run at
+                        // most 2 s): far beyond, a long rise plus a short plateau is the rise
+                        // itself in doubles, and the pulse's corners would not increase.
+                        const double ms = r.Positive(n, k);
+                        if (ms > 10000)
+                          r.Fail(n, k + " must be at most 10000 (10 s), got " + n.Scalar());
+                        x[k] = ms / 1000;
                       });
                       for (auto k : keys)
                         if (!x.count(std::string(k))) r.Fail(p, kind + " needs " + std::string(k));

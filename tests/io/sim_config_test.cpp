@@ -212,6 +212,14 @@ TEST(SimConfig, ErrorsNameFileAndLine) {
        "duration_ms must exceed rise_ms"},
       {"pulse: { triangle: { peak_g: 16, rise_ms: 40, duration_ms: 80 } }\n",
        "initial_speed_ft_s is required"},
+      // A fuzzer's find: a rise of 8.9e87 ms swallowed the plateau (rise + plateau == rise).
+      {"pulse: { trapezoid: { peak_g: 16, rise_ms: 8888888888888888888888888888888888888888888888"
+       "8888888888888888888888888888888888888888840, plateau_ms: 60, fall_ms: 40 } }\n"
+       "initial_speed_ft_s: 44\n",
+       "run.yaml:1: rise_ms must be at most 10000 (10 s), got 8888888888"},
+      {"pulse: { trapezoid: { peak_g: 16, rise_ms: 8, plateau_ms: 0, fall_ms: 40 } }\n"
+       "initial_speed_ft_s: 44\n",
+       "run.yaml:1: plateau_ms must be greater than 0, got 0"},
       {"pulse: far25-562-test2\ninitial_speed_ft_s: 20\n", "below the pulse's delta-v"},
       {"pulse: far25-562-test2\nahead: { kind: wall }\n", "run.yaml:2: ahead kind must be one of"},
       {"pulse: far25-562-test2\nahead:\n  contact: { law: exponential, k1_lb_in: 5 }\n",
