@@ -222,10 +222,12 @@ TEST(CliSimulate, IsoMmeFolderGivesTheSameCriteriaAsTheChannelFile) {
   EXPECT_THAT(r.out, HasSubstr("ISO-MME: " + mme.string()));
   const Result info = Cli({"info", mme.string()});
   ASSERT_EQ(info.code, 0) << info.err;
-  for (const char* line : {"11HEAD0000HAACX0", "11CHST0000HAACZ0", "11PELV0000HAACR0",
-                           "11LUSP0000HAFOZ0", "11LUSP0000HAFOX0", "11SEBE0000B6FO00",
+  // The default occupant is the GEBOD human: no ISO dummy type, fine locations 00.
+  for (const char* line : {"11HEAD000000ACX0", "11CHST000000ACZ0", "11PELV000000ACR0",
+                           "11LUSP000000FOZ0", "11LUSP000000FOX0", "11SEBE0000B6FO00",
                            "11SEBE0000B3FO00", "1201 ", "10000 Hz", "torso_strap"})
     EXPECT_THAT(info.out, HasSubstr(line));
+  EXPECT_THAT(info.out, Not(HasSubstr("0000HA")));
   const Result iso = Cli({"criteria", (dir / "run" / "iso-mme").string(), "--json"});
   const Result csv = Cli({"criteria", (dir / "run" / "channels.csv").string(), "--json"});
   ASSERT_EQ(iso.code, 0) << iso.err;
@@ -248,6 +250,22 @@ TEST(CliSimulate, IsoMmeFolderGivesTheSameCriteriaAsTheChannelFile) {
                                         : number(csv.out, section, k);
     EXPECT_NEAR(a, b, 2e-4 * std::abs(b) + 1e-6) << section << " " << k;
   }
+}
+
+// The Hybrid II dummy is coded as the FAA's Hybrid II 50th (HA), as FAR sled tests code it.
+TEST(CliSimulate, IsoMmeCodesTheDummyAsTheFaaHybridII) {
+  const auto dir = test::ScratchDir("cli_simulate_iso_dummy");
+  const fs::path config =
+      test::WriteFile(dir, "dummy.yaml",
+                      "pulse: far25-562-test2\nduration_ms: 60\nsettle_ms: 100\n"
+                      "restraint: lap-shoulder\noccupant: hybrid2-50th\n");
+  const Result r =
+      Cli({"simulate", config.string(), "-o", (dir / "run").string(), "--quiet", "--iso-mme"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Result info = Cli({"info", (dir / "run" / "iso-mme" / "dummy.mme").string()});
+  ASSERT_EQ(info.code, 0) << info.err;
+  for (const char* line : {"11HEAD0000HAACX0", "11LUSP0000HAFOZ0", "FAA Hybrid II 50th"})
+    EXPECT_THAT(info.out, HasSubstr(line));
 }
 
 TEST(CliSimulate, AHeavierHeadStrikesTheBulkheadWithLessDeceleration) {

@@ -186,12 +186,19 @@ double HeadExcursionTime(const dynamics::RunResult& run) {
   return t;
 }
 
-crashreel::Run IsoMmeChannels(const crashreel::Run& run) {
+// ISO/TS 13499's dummy type for the fine locations of an occupant's channels: the FAA's Hybrid
+// II 50th ("HA", the dummy of FAR 23.562/25.562 sled tests) for hybrid2-50th; none ("00") for the
+// GEBOD human, which has no code of its own there.
+std::string_view IsoDummyCode(const std::string& occupant) {
+  return occupant == "hybrid2-50th" ? "HA" : "00";
+}
+
+crashreel::Run IsoMmeChannels(const crashreel::Run& run, const std::string& occupant) {
   crashreel::Run coded;
   coded.title = run.title;
   coded.source = run.source;
   for (const Channel& c : run.channels)
-    if (const auto code = IsoCodeOf(c.name, '1', '1', "HA", '0')) {
+    if (const auto code = IsoCodeOf(c.name, '1', '1', IsoDummyCode(occupant), '0')) {
       coded.channels.push_back(c);
       coded.channels.back().code = *code;
     }
@@ -561,10 +568,13 @@ dynamics::RunResult WriteRun(const dynamics::SimulationConfig& config, const std
     IsoMmeHeader h;
     h.title = title;
     h.test_type = "sled test, simulated (crashreel planar occupant model)";
+    const std::string_view dummy = IsoDummyCode(config.occupant_name);
     h.comments = {"written by crashreel simulate from " + source,
-                  "model signals, unfiltered; occupant coded as FAA Hybrid II 50th (HA) at "
-                  "test object 1, seat position 1; SAE J211 axes"};
-    s.iso_mme = WriteIsoMme(IsoMmeChannels(run), dir / "iso-mme", h);
+                  "model signals, unfiltered; occupant " + config.occupant_name +
+                      (dummy == "HA" ? " coded as FAA Hybrid II 50th (HA)"
+                                     : " (a human model: no dummy type, fine locations 00)") +
+                      " at test object 1, seat position 1; SAE J211 axes"};
+    s.iso_mme = WriteIsoMme(IsoMmeChannels(run, config.occupant_name), dir / "iso-mme", h);
   }
   try {
     files.Commit();
