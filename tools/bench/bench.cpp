@@ -1030,8 +1030,7 @@ int Main(int argc, char** argv) {
   row("= frame drawn, anti-aliased", "all_aa", nullptr);
   std::printf("  %-44s %8.2f\n", "time-stamp overlay (demo's; not in Job A)",
               ov.count("cpu") ? ov.at("cpu") : 0.0);
-  std::printf("  %-44s %8.2f\n", "RGBA -> YUV 4:2:0",
-              en.count("convert") ? en.at("convert") : 0.0);
+  std::printf("  %-44s %8.2f\n", "RGBA -> YUV 4:2:0", en.count("convert") ? en.at("convert") : 0.0);
   std::printf("  %-44s %8.2f\n", "x264 medium crf 23, one thread",
               en.count("x264") ? en.at("x264") : 0.0);
   std::printf("  %-44s %8.2f   (%.1f fps alone)\n", "encode-only process CPU (OpenFrameSink)",
