@@ -268,6 +268,10 @@ Environment BuildEnvironment(const SimulationConfig& config,
     b.point = point;
     b.law = law;
     b.damping = config.belt_damping;
+    // On a stroking seat the anchors ride the bucket (EnergyAbsorberConfig): anchored to the
+    // sled, the straps would hold the occupant up against the stroke (V2's torso strap pulled
+    // 2600 lb down on the shoulders as the bucket left them behind).
+    b.body = pan_body;
     env.belts.push_back(b);
   };
   if (config.restraint != Restraint::kNone) {

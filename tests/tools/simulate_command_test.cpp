@@ -109,7 +109,8 @@ std::string Text(const std::string& json, std::initializer_list<const char*> pat
 // An energy-absorbing seat is drawn stroking: the scene draws the seat in its parts, the pan
 // and back riding the run's seat_pan body, the frame on the sled; the drawn pan has moved by
 // the recorded stroke (channel seat_stroke, the absorber's coordinate) at every instant, and
-// the panel plots the stroke and the lumbar column's deformation.
+// the panel plots the stroke and the lumbar column's deformation; the belts are anchored on the
+// bucket.
 TEST(CliSimulate, AStrokingSeatIsDrawnWhereItsStrokeSays) {
   const fs::path dir = test::ScratchDir("cli_simulate_ea_seat") / "run";
   const Result r = Cli(
@@ -141,6 +142,15 @@ TEST(CliSimulate, AStrokingSeatIsDrawnWhereItsStrokeSays) {
     largest = std::max(largest, moved);
   }
   EXPECT_GT(largest, 0.1) << "the seat strokes inches, not nothing";
+  // The belts ride the bucket, as the simulation anchors them: both ends of the lap belt and
+  // the torso strap's upper end are points of seat_pan.
+  ASSERT_EQ(setup.model.belts.size(), 2u);
+  for (const render::Belt& b : setup.model.belts) {
+    ASSERT_FALSE(b.path.empty()) << b.name;
+    EXPECT_EQ(b.path.front().anchor, render::Anchor::kSegment) << b.name;
+    EXPECT_EQ(b.path.front().segment, "seat_pan") << b.name;
+  }
+  EXPECT_EQ(setup.model.belts[0].path.back().segment, "seat_pan");
   // info says what each part rides.
   const Result info = Cli({"info", (dir / "scene.yaml").string()});
   ASSERT_EQ(info.code, 0) << info.err;

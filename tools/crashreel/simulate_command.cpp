@@ -219,7 +219,12 @@ DocValue SceneBelts(const dynamics::SimulationConfig& config, const crashreel::R
   auto on = [&](const std::string& segment, const Eigen::Vector3d& p) {
     return DocValue::Object().Set("segment", segment).Set("point", in(p));
   };
-  auto sled = [&](const Eigen::Vector3d& p) { return DocValue::Object().Set("sled", in(p)); };
+  // An anchor on the sled, or on the stroking bucket that carries it (the run's track of that
+  // structure body, whose frame is the sled frame at rest).
+  auto anchor = [&](const dynamics::Belt& b, const Eigen::Vector3d& p) {
+    if (b.body >= 0) return on(env.bodies.at(static_cast<std::size_t>(b.body)).name, p);
+    return DocValue::Object().Set("sled", in(p));
+  };
   // A point of ellipsoid `e` in its own axes (unit-sphere direction d), in the segment frame.
   auto surface = [](const dynamics::ContactEllipse& e, const Eigen::Vector3d& d) {
     const Eigen::Vector3d local(e.a * d.x(), e.b * d.y(), e.c * d.z());
@@ -254,15 +259,15 @@ DocValue SceneBelts(const dynamics::SimulationConfig& config, const crashreel::R
         v.y() = -v.y();
         return v;
       };
-      path.Add(sled(Eigen::Vector3d(b.anchor.x(), out + 1.0 * kInch, b.anchor.y())));
+      path.Add(anchor(b, Eigen::Vector3d(b.anchor.x(), out + 1.0 * kInch, b.anchor.y())));
       for (const Eigen::Vector3d& p :
            {side, upper, over, middle, mirror(over), mirror(upper), mirror(side)})
         path.Add(on(seg.name, p));
-      path.Add(sled(Eigen::Vector3d(b.anchor.x(), -(out + 1.0 * kInch), b.anchor.y())));
+      path.Add(anchor(b, Eigen::Vector3d(b.anchor.x(), -(out + 1.0 * kInch), b.anchor.y())));
       buckle = middle;
     } else {
       // Over the left shoulder, down across the chest to the lap belt's buckle.
-      path.Add(sled(Eigen::Vector3d(b.anchor.x(), -0.55 * e.b, b.anchor.y())));
+      path.Add(anchor(b, Eigen::Vector3d(b.anchor.x(), -0.55 * e.b, b.anchor.y())));
       const Eigen::Vector3d top(-0.25, -0.45, -0.86), front(0.8, 0.4, 0.45);
       for (int k = 0; k <= 6; ++k) {
         const double s = k / 6.0;

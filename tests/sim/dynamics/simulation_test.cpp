@@ -362,6 +362,43 @@ TEST(Simulation, ADentStaysOnItsFace) {
   EXPECT_GT(at_end, 10) << "the shank's ellipse runs past the face's end";
 }
 
+// On a stroking seat the belts ride the bucket: moving the bucket down its stroke and the
+// occupant with it, rigidly, changes no belt's elongation and no pan contact (anchored to the
+// sled, the lap belt and the torso strap would stretch by the stroke's projection on them).
+TEST(Simulation, BeltsOnAStrokingSeatRideTheBucket) {
+  SimulationConfig c = Far25Test2();
+  c.restraint = Restraint::kLapShoulder;
+  c.absorber.enabled = true;
+  c.absorber.stroke = {0};
+  c.absorber.force = {10000};
+  c.absorber.stroke_limit = 0.3;
+  c.absorber.mass = 18;
+  c.absorber.centre = Eigen::Vector2d(9, -14) * kInch;
+  const Environment env = BuildEnvironment(c, c.occupant);
+  ASSERT_EQ(env.bodies.size(), 1u);
+  ASSERT_EQ(env.belts.size(), 2u);
+  OccupantModel model(c.occupant, env, ModelOptions{});
+  const VectorQ q = PostureCoordinates(c.posture, c.occupant);
+  model.FitBelts(q, -1 * kInch);  // both straps stretched an inch at rest
+  const double stroke = 3 * kInch;
+  VectorQ moved = q;
+  moved[kStructureBase] = stroke;
+  moved.head<2>() += stroke * c.absorber.direction;  // the lower torso's centre, (x, z)
+  Evaluation at_rest, stroked, left_behind;
+  model.Evaluate(0, q, VectorQ::Zero(), &at_rest);
+  model.Evaluate(0, moved, VectorQ::Zero(), &stroked);
+  for (std::size_t i = 0; i < env.belts.size(); ++i) {
+    EXPECT_NEAR(at_rest.belt_elongation[i], 1 * kInch, 1e-9) << env.belts[i].name;
+    EXPECT_NEAR(stroked.belt_elongation[i], 1 * kInch, 1e-9) << env.belts[i].name;
+  }
+  // The occupant moved alone, the bucket left where it was: the lap belt, below and behind the
+  // pelvis, goes slack; the torso strap, above and behind the shoulders, stretches.
+  moved[kStructureBase] = 0;
+  model.Evaluate(0, moved, VectorQ::Zero(), &left_behind);
+  EXPECT_EQ(left_behind.belt_elongation[0], 0) << env.belts[0].name;
+  EXPECT_GT(left_behind.belt_elongation[1], 2 * kInch) << env.belts[1].name;
+}
+
 // A step far too coarse for a stiff cushion: the state stops being finite, the run says when
 // and stops there (the command refuses to write such a run).
 TEST(Simulation, ANonFiniteStateIsReportedNotWritten) {
