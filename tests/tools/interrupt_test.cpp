@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -186,6 +187,21 @@ TEST(Launcher, TheProgramRunsInItsProcessWithTheMallocTunable) {
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 128 + SIGINT);
   EXPECT_THAT(Entries(dir), ::testing::IsEmpty());
+}
+
+// Without crashreel-main beside it the launcher says which program it could not start and why,
+// and exits 2 (not 1: nothing was read, no input is at fault).
+TEST(Launcher, AMissingProgramIsNamedWithExitTwo) {
+  const fs::path dir = test::ScratchDir("launcher_alone");
+  const fs::path alone = dir / "crashreel";
+  fs::copy_file(fs::path(CRASHREEL_BINARY_DIR) / "crashreel", alone);
+  const fs::path err = dir / "err.txt";
+  const int status =
+      std::system(("'" + alone.string() + "' --version 2> '" + err.string() + "'").c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_EQ(test::Slurp(err), "crashreel: cannot start " + (dir / "crashreel-main").string() +
+                                  ": No such file or directory\n");
 }
 
 }  // namespace
