@@ -61,6 +61,11 @@ Posture DefaultSeatedPosture() {
 
 SimulationConfig::SimulationConfig() {
   occupant = Gebod50thMale();
+  // The seat's, floor's, belts' and structure's laws below have no published source: the
+  // reference sheets give none for these seats and belts (the seed's cushion and belt tables
+  // are not reproduced in validation.md). They were set when the model was first written
+  // (e2f2159), not fitted to any case, and the validation cases use them unchanged (README,
+  // Validation, "Assumed").
   pan = Cushion(160, 200, 0.4, 0.2, 0.4);
   back = Cushion(60, 100, 0.4, 0.2, 0.3);
   floor = Cushion(500, 500, 0.4, 0.5, 0.6);
