@@ -28,32 +28,65 @@ constexpr double kInLb = kPoundForce * kInch;  // N·m
 using ConfigReader = YamlReader;
 int Line(const YAML::Node& node) { return YamlReader::Line(node); }
 
+// A measured force-deflection table, [[deflection_in, force_lb], ...] (`what` names the pair):
+// deflections increasing from above zero, forces not falling (a falling branch would be a
+// failure the law does not model), both within bounds that keep the law's arithmetic finite.
+void ReadForceTable(const ConfigReader& r, const YAML::Node& v, const std::string& name,
+                    const std::string& what, ForceLaw* law) {
+  if (!v.IsSequence() || v.size() < 1) r.Fail(v, name + " must be a list of [" + what + "] points");
+  law->kind = ForceLaw::Kind::kTable;
+  law->table_x.clear();
+  law->table_f.clear();
+  for (const auto& point : v) {
+    r.Vector<2>(point, name, "[" + what + "]");
+    const double x = r.Within(point[0], name + " deflection", 1e-3, 100) * kInch;
+    const double f = r.Within(point[1], name + " force", 0, 1e6) * kPoundForce;
+    if (!law->table_x.empty() && !(x > law->table_x.back()))
+      r.Fail(point, name + ": deflections must increase (this one is not beyond the last)");
+    if (!law->table_f.empty() && f < law->table_f.back())
+      r.Fail(point, name +
+                        ": forces must not fall (a falling branch is a failure the law does "
+                        "not model)");
+    law->table_x.push_back(x);
+    law->table_f.push_back(f);
+  }
+}
+
 // A contact law and its damping; keys not given keep those of `c` (the default) while the law
 // stays of the default's kind; a change of kind starts the law afresh (and needs its constants).
 // Sphere contacts between segments have no friction: `friction` is refused for them.
 CushionConfig ReadContact(const ConfigReader& r, const YAML::Node& node, const std::string& where,
                           CushionConfig c, bool has_friction = true) {
-  std::string law = "polynomial";
+  // The law's kind: the one named, else the default's (a default table stays a table).
+  std::string law = c.law.kind == ForceLaw::Kind::kTable ? "table" : "polynomial";
   if (node.IsMap() && node["law"])
-    law = r.OneOf(node["law"], where + " law", {"polynomial", "exponential"});
-  const bool exponential = law == "exponential";
-  const ForceLaw::Kind kind =
-      exponential ? ForceLaw::Kind::kExponential : ForceLaw::Kind::kPolynomial;
+    law = r.OneOf(node["law"], where + " law", {"polynomial", "exponential", "table"});
+  const bool exponential = law == "exponential", table = law == "table";
+  const ForceLaw::Kind kind = exponential ? ForceLaw::Kind::kExponential
+                              : table     ? ForceLaw::Kind::kTable
+                                          : ForceLaw::Kind::kPolynomial;
   const bool same_kind = kind == c.law.kind;
   ForceLaw f;
   if (same_kind) f = c.law;
   f.kind = kind;
   Damping d = c.damping;
   if (exponential && !same_kind) d.hysteresis = 0;
-  bool has_a = false, has_b = false, has_k1 = false;
+  bool has_a = false, has_b = false, has_k1 = false, has_table = false;
   r.ForEach(node, where,
-            {"law", "A_lb", "B_per_in", "C0_lb_s_in", "k1_lb_in", "k3_lb_in3", "restitution",
-             "c_lb_s_in", "friction"},
+            {"law", "A_lb", "B_per_in", "C0_lb_s_in", "k1_lb_in", "k3_lb_in3", "table_in_lb",
+             "restitution", "c_lb_s_in", "friction"},
             [&](const std::string& key, const YAML::Node& v) {
               const bool exp_key = key == "A_lb" || key == "B_per_in" || key == "C0_lb_s_in";
-              const bool poly_key = key == "k1_lb_in" || key == "k3_lb_in3" || key == "c_lb_s_in";
-              if ((exp_key && !exponential) || (poly_key && exponential))
+              const bool poly_key = key == "k1_lb_in" || key == "k3_lb_in3";
+              const bool viscous_key = key == "c_lb_s_in";
+              const bool table_key = key == "table_in_lb";
+              if ((exp_key && !exponential) || (poly_key && law != "polynomial") ||
+                  (viscous_key && exponential) || (table_key && !table))
                 r.Fail(v, key + " does not apply to the " + law + " law");
+              if (table_key) {
+                ReadForceTable(r, v, where + " table_in_lb", "deflection_in, force_lb", &f);
+                has_table = true;
+              }
               if (key == "friction" && !has_friction)
                 r.Fail(v, "friction does not apply to " + where +
                               " (a contact between segments has no friction)");
@@ -72,7 +105,10 @@ CushionConfig ReadContact(const ConfigReader& r, const YAML::Node& node, const s
             });
   if (exponential && !same_kind && (!has_a || !has_b))
     r.Fail(node, "the exponential law needs A_lb and B_per_in");
-  if (!exponential && !same_kind && !has_k1) r.Fail(node, "the polynomial law needs k1_lb_in");
+  if (law == "polynomial" && !same_kind && !has_k1)
+    r.Fail(node, "the polynomial law needs k1_lb_in");
+  if (table && !same_kind && !has_table)
+    r.Fail(node, "the table law needs table_in_lb ([[deflection_in, force_lb], ...])");
   c.law = f;
   c.damping = d;
   return c;
@@ -83,12 +119,20 @@ Restraint RestraintType(const ConfigReader& r, const YAML::Node& node, const std
   return s == "none" ? Restraint::kNone : s == "lap" ? Restraint::kLap : Restraint::kLapShoulder;
 }
 
-// One strap: its anchor (sled frame, inches) and its polynomial law.
+// One strap: its anchor (sled frame, inches) and its law, polynomial (stiffness_lb_in,
+// k3_lb_in3) or the webbing's measured table (table_in_lb: [[elongation_in, tension_lb], ...]).
 void ReadBelt(const ConfigReader& r, const YAML::Node& node, const std::string& where,
               Eigen::Vector2d* anchor, ForceLaw* law) {
-  r.ForEach(node, where, {"anchor_in", "stiffness_lb_in", "k3_lb_in3"},
+  const bool table = node.IsMap() && node["table_in_lb"];
+  if (table && (node["stiffness_lb_in"] || node["k3_lb_in3"]))
+    r.Fail(node["table_in_lb"],
+           where + " takes table_in_lb or stiffness_lb_in and k3_lb_in3, not both");
+  if (!table) law->kind = ForceLaw::Kind::kPolynomial;
+  r.ForEach(node, where, {"anchor_in", "stiffness_lb_in", "k3_lb_in3", "table_in_lb"},
             [&](const std::string& key, const YAML::Node& v) {
               const std::string name = where + " " + key;
+              if (key == "table_in_lb")
+                ReadForceTable(r, v, name, "elongation_in, tension_lb", law);
               if (key == "anchor_in") {
                 r.Vector<2>(v, name, "[x, z] (inches, x forward, z down)");
                 *anchor = Eigen::Vector2d(r.Within(v[0], name + " x", -100, 100),
@@ -98,7 +142,6 @@ void ReadBelt(const ConfigReader& r, const YAML::Node& node, const std::string& 
               if (key == "stiffness_lb_in") law->k1 = r.Positive(v, name) * kLbPerIn;
               if (key == "k3_lb_in3") law->k3 = r.NonNegative(v, name) * kLbPerIn3;
             });
-  law->kind = ForceLaw::Kind::kPolynomial;
 }
 
 // `restraint: lap` or a map of the belt settings; `*slack` is set to the slack_in node if given.

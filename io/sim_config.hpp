@@ -17,6 +17,7 @@
 ///   #   slack_in: 0                 # not together with belt_slack_in
 ///   #   lap: { anchor_in: [-1, -12.5], stiffness_lb_in: 1500, k3_lb_in3: 0 }
 ///   #   shoulder: { anchor_in: [-7, -42], stiffness_lb_in: 800, k3_lb_in3: 0 }  # lap-shoulder
+///   #   # a strap's measured law instead: table_in_lb: [[elongation_in, tension_lb], ...]
 ///   #   restitution: 0.707          # both straps; c_lb_s_in: 1.0
 ///   # Anchors: sled frame, inches, x forward, z down, origin on the floor below the seat's
 ///   # back/pan junction; |x|, |z| <= 100.
@@ -47,6 +48,9 @@
 ///     contact: { law: exponential, A_lb: 720, B_per_in: 0.71, C0_lb_s_in: 1.0 }
 ///     # contact: { law: polynomial, k1_lb_in: 150, k3_lb_in3: 50, restitution: 0.6,
 ///     #            c_lb_s_in: 0.2, friction: 0.3 }
+///     # contact: { law: table, table_in_lb: [[0.5, 40], [1, 120], [2, 600]], restitution: 0.6,
+///     #            c_lb_s_in: 0.2, friction: 0.3 }   # measured: linear between the points
+///     #   from the origin, on with the last slope; deflections increase, forces do not fall
 ///     # refused when it overlaps the seated occupant (seat from 29 in, bulkhead from 33 in
 ///     # with the default posture), at the row_pitch_in line, naming segments and depths
 ///   posture: seated.csv           # optional: a pose CSV beside the config (the format of

@@ -1,6 +1,7 @@
 #include "sim/dynamics/model.hpp"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -36,15 +37,55 @@ double UnloadingBlend(double rate, double speed) {
 
 }  // namespace
 
+namespace {
+
+// The table's segment that holds d > 0: its start (x0, f0) and slope; the last segment goes on
+// beyond the last point.
+struct TableSegment {
+  double x0 = 0, f0 = 0, slope = 0;
+  std::size_t index = 0;  // of its end point
+};
+TableSegment SegmentAt(const std::vector<double>& x, const std::vector<double>& f, double d) {
+  const std::size_t n = x.size();
+  std::size_t i = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), d) - x.begin());
+  if (i >= n) i = n - 1;
+  TableSegment s;
+  s.index = i;
+  s.x0 = i == 0 ? 0 : x[i - 1];
+  s.f0 = i == 0 ? 0 : f[i - 1];
+  s.slope = (f[i] - s.f0) / (x[i] - s.x0);
+  return s;
+}
+
+}  // namespace
+
 double ForceLaw::Force(double d) const {
   if (d <= 0) return 0;
   if (kind == Kind::kExponential) return A * std::expm1(B * d);
+  if (kind == Kind::kTable) {
+    if (table_x.empty()) return 0;
+    const TableSegment s = SegmentAt(table_x, table_f, d);
+    return s.f0 + s.slope * (d - s.x0);
+  }
   return d * (k1 + d * (k2 + d * k3));
 }
 
 double ForceLaw::Energy(double d) const {
   if (d <= 0) return 0;
   if (kind == Kind::kExponential) return A * (std::expm1(B * d) / B - d);
+  if (kind == Kind::kTable) {
+    if (table_x.empty()) return 0;
+    const TableSegment s = SegmentAt(table_x, table_f, d);
+    // The trapezoids of the whole segments before d's, then d's own part.
+    double e = 0, x0 = 0, f0 = 0;
+    for (std::size_t i = 0; i < s.index; ++i) {
+      e += 0.5 * (f0 + table_f[i]) * (table_x[i] - x0);
+      x0 = table_x[i];
+      f0 = table_f[i];
+    }
+    const double u = d - s.x0;
+    return e + u * (s.f0 + 0.5 * s.slope * u);
+  }
   return d * d * (k1 / 2 + d * (k2 / 3 + d * k3 / 4));
 }
 

@@ -37,12 +37,17 @@ inline constexpr int kDofs = kOccupantDofs + kStructureDofs;
 using VectorQ = Eigen::Matrix<double, kDofs, 1>;
 
 /// Force of a deflection δ ≥ 0 (m -> N): k1 δ + k2 δ² + k3 δ³, or the seed's exponential
-/// A (e^{Bδ} − 1) (with the damping C = C0 e^{Bδ} that C = 2kα implies).
+/// A (e^{Bδ} − 1) (with the damping C = C0 e^{Bδ} that C = 2kα implies), or a measured
+/// force–deflection table (the form SOM-LA/TA, ATB and MADYMO take cushion and webbing data
+/// in): linear from the origin through the points, and on beyond the last with the last
+/// segment's slope. The table's deflections increase and its forces do not fall (the reader
+/// refuses others), so the force never falls either.
 struct ForceLaw {
-  enum class Kind { kPolynomial, kExponential };
+  enum class Kind { kPolynomial, kExponential, kTable };
   Kind kind = Kind::kPolynomial;
-  double k1 = 0, k2 = 0, k3 = 0;  ///< N/m, N/m², N/m³
-  double A = 0, B = 0;            ///< N, 1/m
+  double k1 = 0, k2 = 0, k3 = 0;         ///< N/m, N/m², N/m³
+  double A = 0, B = 0;                   ///< N, 1/m
+  std::vector<double> table_x, table_f;  ///< m, N: the points after the origin
   double Force(double d) const;
   double Energy(double d) const;  ///< ∫0^d Force
 };

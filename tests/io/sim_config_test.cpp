@@ -252,6 +252,28 @@ struct ErrorCase {
 };
 
 // Misspelt keys, impossible values, friction between segments.
+// Measured force-deflection tables (inches and pounds) for a contact and for a belt's webbing.
+TEST(SimConfig, ForceDeflectionTables) {
+  const SimConfigFile f = ParseSimConfig(
+      "pulse: far25-562-test2\n"
+      "restraint:\n"
+      "  type: lap-shoulder\n"
+      "  shoulder: { table_in_lb: [[0.5, 200], [1, 700]] }\n"
+      "seat:\n"
+      "  pan: { law: table, table_in_lb: [[1, 100], [2, 500]], restitution: 0.6 }\n",
+      "run.yaml");
+  const SimulationConfig& c = f.config;
+  ASSERT_EQ(c.pan.law.kind, ForceLaw::Kind::kTable);
+  ASSERT_EQ(c.pan.law.table_x.size(), 2u);
+  EXPECT_NEAR(c.pan.law.table_x[1], 0.0508, 1e-12);                     // 2 in, m
+  EXPECT_NEAR(c.pan.law.table_f[1], 2224.1108076, 1e-6);                // 500 lbf, N
+  EXPECT_NEAR(c.pan.damping.hysteresis, 1 - 0.36, 1e-12);               // restitution 0.6
+  EXPECT_NEAR(c.pan.friction, SimulationConfig().pan.friction, 1e-12);  // kept
+  ASSERT_EQ(c.shoulder_law.kind, ForceLaw::Kind::kTable);
+  EXPECT_NEAR(c.shoulder_law.Force(0.75 * kInch) / kPoundForce, 450, 1e-9);
+  EXPECT_EQ(c.lap_law.kind, ForceLaw::Kind::kPolynomial);  // the default strap
+}
+
 TEST(SimConfig, SeatErrors) {
   const ErrorCase cases[] = {
       {"pulse: far25-562-test2\nseat:\n  pan: { k1_lb_in: 100 }\n  bak: { k1_lb_in: 50 }\n",
@@ -264,6 +286,24 @@ TEST(SimConfig, SeatErrors) {
        "run.yaml:3: the exponential law needs A_lb and B_per_in"},
       {"pulse: far25-562-test2\nseat:\n  knees: { friction: 0.2 }\n",
        "run.yaml:3: friction does not apply to seat knees"},
+      {"pulse: far25-562-test2\nseat:\n  pan: { law: table }\n",
+       "run.yaml:3: the table law needs table_in_lb ([[deflection_in, force_lb], ...])"},
+      {"pulse: far25-562-test2\nseat:\n  pan: { law: table, table_in_lb: [[1, 9]], k1_lb_in: 5 }\n",
+       "run.yaml:3: k1_lb_in does not apply to the table law"},
+      {"pulse: far25-562-test2\nseat:\n  pan: { table_in_lb: [[1, 100]] }\n",
+       "run.yaml:3: table_in_lb does not apply to the polynomial law"},
+      {"pulse: far25-562-test2\nseat:\n  pan:\n    law: table\n    table_in_lb:\n"
+       "      - [1, 100]\n      - [0.5, 200]\n",
+       "run.yaml:7: seat pan table_in_lb: deflections must increase"},
+      {"pulse: far25-562-test2\nseat:\n  pan:\n    law: table\n    table_in_lb:\n"
+       "      - [1, 100]\n      - [2, 50]\n",
+       "run.yaml:7: seat pan table_in_lb: forces must not fall"},
+      {"pulse: far25-562-test2\nseat:\n  pan: { law: table, table_in_lb: [[0, 100]] }\n",
+       "run.yaml:3: seat pan table_in_lb deflection must be from 0.001 to 100"},
+      {"pulse: far25-562-test2\nseat:\n  pan: { law: table, table_in_lb: [] }\n",
+       "run.yaml:3: seat pan table_in_lb must be a list of [deflection_in, force_lb] points"},
+      {"pulse: far25-562-test2\nseat:\n  pan: { law: table, table_in_lb: [[1, 1e9]] }\n",
+       "run.yaml:3: seat pan table_in_lb force must be from 0 to 1e+06"},
   };
   for (const ErrorCase& c : cases) EXPECT_THAT(ErrorOf(c.text), HasSubstr(c.message)) << c.text;
 }
@@ -282,6 +322,12 @@ TEST(SimConfig, RestraintErrors) {
        "run.yaml:5: restraint lap anchor_in z must be from -100 to 100, got 150"},
       {"pulse: far25-562-test2\nrestraint:\n  type: lap\n  lap: { anchor_in: [x, -12] }\n",
        "run.yaml:4: restraint lap anchor_in is not a number: 'x'"},
+      {"pulse: far25-562-test2\nrestraint:\n  type: lap\n"
+       "  lap: { stiffness_lb_in: 900, table_in_lb: [[1, 900]] }\n",
+       "run.yaml:4: restraint lap takes table_in_lb or stiffness_lb_in and k3_lb_in3, not both"},
+      {"pulse: far25-562-test2\nrestraint:\n  type: lap\n  lap: { table_in_lb: [[1, 900], [1, "
+       "950]] }\n",
+       "run.yaml:4: restraint lap table_in_lb: deflections must increase"},
       {"pulse: far25-562-test2\nrestraint:\n  type: lap\n  lap: { stiffness_lb_in: -5 }\n",
        "run.yaml:4: restraint lap stiffness_lb_in must be greater than 0, got -5"},
       {"pulse: far25-562-test2\nbelt_slack_in: 1\nrestraint: { type: lap, slack_in: 2 }\n",

@@ -85,5 +85,40 @@ TEST(SolidContact, EllipsesNearAnEdgeMatchTheDefinition) {
   EXPECT_GT(overlapping, 100);
 }
 
+// A force-deflection table: linear from the origin through its points and on with the last
+// slope; its energy the exact area under that line (trapezoids), whose derivative is the force.
+TEST(ForceLaw, TableIsLinearBetweenItsPointsAndItsEnergyTheArea) {
+  ForceLaw law;
+  law.kind = ForceLaw::Kind::kTable;
+  law.table_x = {0.01, 0.03, 0.04};
+  law.table_f = {100, 300, 1300};
+  EXPECT_EQ(law.Force(0), 0);
+  EXPECT_EQ(law.Force(-0.01), 0);
+  EXPECT_NEAR(law.Force(0.005), 50, 1e-12);   // first segment, from the origin
+  EXPECT_NEAR(law.Force(0.01), 100, 1e-12);   // a point
+  EXPECT_NEAR(law.Force(0.02), 200, 1e-12);   // between points
+  EXPECT_NEAR(law.Force(0.035), 800, 1e-12);  // the steep last segment
+  EXPECT_NEAR(law.Force(0.05), 2300, 1e-9);   // beyond: on at 100,000 N/m
+  // Areas: 0.5 J to the first point, + 4 J to the second, + 8 J to the third, + 18 J to 0.05.
+  EXPECT_NEAR(law.Energy(0.01), 0.5, 1e-12);
+  EXPECT_NEAR(law.Energy(0.02), 0.5 + 1.5, 1e-12);
+  EXPECT_NEAR(law.Energy(0.04), 0.5 + 4 + 8, 1e-12);
+  EXPECT_NEAR(law.Energy(0.05), 0.5 + 4 + 8 + 18, 1e-9);
+  for (const double d : {0.003, 0.017, 0.0333, 0.047}) {
+    const double h = 1e-7;
+    EXPECT_NEAR((law.Energy(d + h) - law.Energy(d - h)) / (2 * h), law.Force(d), 1e-4) << d;
+  }
+  // One point: a linear spring of that slope, the polynomial law's k1 to rounding.
+  ForceLaw linear, k1;
+  linear.kind = ForceLaw::Kind::kTable;
+  linear.table_x = {0.0254};
+  linear.table_f = {711.7};
+  k1.k1 = 711.7 / 0.0254;
+  for (const double d : {0.001, 0.0254, 0.09}) {
+    EXPECT_NEAR(linear.Force(d), k1.Force(d), 1e-9 * k1.Force(d)) << d;
+    EXPECT_NEAR(linear.Energy(d), k1.Energy(d), 1e-9 * k1.Energy(d)) << d;
+  }
+}
+
 }  // namespace
 }  // namespace crashreel::dynamics

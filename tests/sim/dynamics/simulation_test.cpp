@@ -399,6 +399,38 @@ TEST(Simulation, BeltsOnAStrokingSeatRideTheBucket) {
   EXPECT_GT(left_behind.belt_elongation[1], 2 * kInch) << env.belts[1].name;
 }
 
+// The seat pan as a table: one point is the linear law it samples, and the run is the
+// polynomial law's run; a stiffening three-point table (kinks in the force) keeps the energy
+// balance as tight as the smooth laws do (its potential is the table's exact area).
+TEST(Simulation, ATablePanRunsAsItsLawAndBalancesEnergy) {
+  SimulationConfig poly = Far25Test2();
+  poly.pan.law = ForceLaw{};
+  poly.pan.law.k1 = 160 * kPoundForce / kInch;
+  SimulationConfig table = poly;
+  table.pan.law.kind = ForceLaw::Kind::kTable;
+  table.pan.law.table_x = {1 * kInch};
+  table.pan.law.table_f = {160 * kPoundForce};
+  const RunResult a = Simulate(poly), b = Simulate(table);
+  for (const char* channel : {"lumbar_compression", "lap_belt", "head_ar"}) {
+    const char* unit = std::string(channel) == "head_ar" ? "g" : "lb";
+    EXPECT_NEAR(Peak(b, channel, unit), Peak(a, channel, unit), 1e-6 * Peak(a, channel, unit))
+        << channel;
+  }
+  SimulationConfig kinked = Far25Test2();
+  kinked.pan.law = ForceLaw{};
+  kinked.pan.law.kind = ForceLaw::Kind::kTable;
+  kinked.pan.law.table_x = {0.5 * kInch, 1.5 * kInch, 2.5 * kInch};
+  kinked.pan.law.table_f = {60 * kPoundForce, 400 * kPoundForce, 2000 * kPoundForce};
+  const RunResult k = Simulate(kinked);
+  std::printf("table pan: energy residual %.2e of the peak kinetic energy (polynomial %.2e)\n",
+              k.energy_error, a.energy_error);
+  EXPECT_EQ(k.diverged_at, -1);
+  EXPECT_LT(k.energy_error, 1e-4);
+  const double deepest = Peak(k, "pan_lower_torso_pelvis_deflection", "in");
+  std::printf("the pelvis %.2f in into the pan\n", deepest);
+  EXPECT_GT(deepest, 0.5) << "past the first kink";
+}
+
 // A step far too coarse for a stiff cushion: the state stops being finite, the run says when
 // and stops there (the command refuses to write such a run).
 TEST(Simulation, ANonFiniteStateIsReportedNotWritten) {
